@@ -1,0 +1,105 @@
+"""The one ask-policy interface every ask-or-act policy implements.
+
+A policy sees the stage, the robot-observable state, the head's scored
+candidates and the remaining budget, and says ask or not. The budget is
+enforced outside the policy (see :class:`Budget`): a policy may want to ask
+with no budget left; it is simply not asked.
+"""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+from dataclasses import dataclass, field
+from typing import Any
+
+from pact_drake.world import Observation, Scored
+
+
+@dataclass(frozen=True)
+class HistoryItem:
+    """One retrieved record of the robot's own cross-day history."""
+
+    day: int
+    hour: int
+    text: str  # e.g. "day 2 09:00: intent 'prepare breakfast'; tasks: ..."
+    score: float  # retrieval score (cosine x decay)
+    intent_id: str | None = None
+    asked_intent: bool = False
+    asked_task: bool = False
+
+
+@dataclass(frozen=True)
+class RobotState:
+    """x_t = (o_t, c_t, H_<t): all the robot may use. Never the latent need."""
+
+    observation: Observation
+    day: int
+    hour: int
+    retrieved: tuple[HistoryItem, ...] = ()
+    inferred_profile: str = ""  # the robot's own summary of the person so far
+    inferred_traits: dict[str, float] = field(default_factory=dict)
+    person_label: str = ""  # who the robot is told it is with (a name, not the profile)
+
+
+@dataclass(frozen=True)
+class AskContext:
+    stage: str  # Stage.INTENT or Stage.TASK
+    state: RobotState
+    candidates: tuple[Scored, ...]  # the head's scored candidates, kept flags set
+    budget_left: int
+    budget_total: int
+    final_intents: tuple[Any, ...] = ()  # task stage: the final inferred intents
+
+
+@dataclass(frozen=True)
+class AskDecision:
+    ask: bool
+    probability: float | None = None  # P(ask) where the policy has one
+    info: dict[str, Any] = field(default_factory=dict)  # calls, tokens, parse failures, ...
+
+
+class AskPolicy(ABC):
+    """Base class. Learned policies override the learning hooks."""
+
+    name: str = "base"
+
+    @abstractmethod
+    def decide(self, ctx: AskContext) -> AskDecision:
+        """Ask or not at this stage. Must not mutate ``ctx``."""
+
+    def record(self, ctx: AskContext, decision: AskDecision, asked: bool, needed: bool) -> None:
+        """Called after the step is judged: ``needed`` is the offline ask label."""
+
+    def end_of_day(self, day: int) -> dict[str, float]:
+        """Day-end update on the day's records; returns logged statistics."""
+        return {}
+
+    def state_dict(self) -> dict[str, Any]:
+        return {}
+
+    def load_state_dict(self, state: dict[str, Any]) -> None:
+        pass
+
+
+class Budget:
+    """The daily ask budget, enforced outside the policies."""
+
+    def __init__(self, per_day: int) -> None:
+        if per_day < 0:
+            raise ValueError(f"ask budget must be >= 0, got {per_day}")
+        self.per_day = per_day
+        self.used = 0
+
+    @property
+    def left(self) -> int:
+        return self.per_day - self.used
+
+    def try_spend(self) -> bool:
+        """Spend one question if any is left; False means b_t = 0."""
+        if self.used >= self.per_day:
+            return False
+        self.used += 1
+        return True
+
+    def reset(self) -> None:
+        self.used = 0
