@@ -239,6 +239,56 @@ class Observation:
 
 
 # --------------------------------------------------------------------------
+# The animated person
+# --------------------------------------------------------------------------
+
+# The humanoid's revolute joints, in the order MotionClip.joints uses. The
+# pelvis is a floating base whose pose the clip sets directly.
+HUMANOID_JOINTS: tuple[str, ...] = (
+    "spine_pitch",
+    "neck_pitch",
+    "l_shoulder_pitch",
+    "l_shoulder_roll",
+    "l_elbow",
+    "l_wrist",
+    "r_shoulder_pitch",
+    "r_shoulder_roll",
+    "r_elbow",
+    "r_wrist",
+    "l_hip_pitch",
+    "l_knee",
+    "r_hip_pitch",
+    "r_knee",
+)
+
+
+@dataclass(frozen=True)
+class MotionClip:
+    """A kinematic clip for the humanoid: keyframes linearly interpolated.
+
+    ``pelvis[k]`` is (x, y, z, yaw) of the pelvis in W at ``times[k]``;
+    ``joints[k]`` holds the HUMANOID_JOINTS angles. If ``object_id`` is set,
+    the object rides in the right hand from ``pick_time`` to ``place_time``
+    and is then set down at ``place_position`` (the bottom centre of the
+    object, on the target surface) with ``place_yaw``.
+    """
+
+    name: str
+    times: tuple[float, ...]
+    pelvis: tuple[tuple[float, float, float, float], ...]
+    joints: tuple[tuple[float, ...], ...]
+    object_id: str | None = None
+    pick_time: float | None = None
+    place_time: float | None = None
+    place_position: Vec3 | None = None
+    place_yaw: float = 0.0
+
+    @property
+    def duration(self) -> float:
+        return self.times[-1] - self.times[0] if self.times else 0.0
+
+
+# --------------------------------------------------------------------------
 # Questions, answers, assistance, outcomes, feedback
 # --------------------------------------------------------------------------
 
