@@ -121,6 +121,7 @@ class SceneObject:
     receptacle: str
     xy: Vec2 = (0.0, 0.0)
     yaw: float = 0.0
+    color: tuple[float, float, float, float] | None = None  # None: the kind's colour
 
 
 @dataclass(frozen=True)
@@ -414,6 +415,10 @@ class StepRecord:
     budget_left: int
     timings: dict[str, float] = field(default_factory=dict)
     errors: tuple[str, ...] = ()
+    # The judge's verdict on the sets kept *before* asking (each stage's kept
+    # candidates): what the robot would have had without its questions. None
+    # when nothing was asked (then it equals ``feedback``).
+    feedback_before_ask: Feedback | None = None
 
     @property
     def questions_asked(self) -> int:

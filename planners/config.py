@@ -16,11 +16,26 @@ class PlanningConfig:
         base_time_limit_s: OMPL solve time limit per base motion.
         padding_m: collision padding around the robot's geometry.
         edge_step_rad: joint-space resolution of edge collision checks.
+        base_edge_step_m: resolution of base edge checks (m, and rad of yaw).
         ik_attempts: random restarts per grasp/place IK problem.
+        ik_budget: most IK solves per pick or place before giving up (no_ik).
         max_base_speed: base linear speed limit (m/s); Fetch tops out at 1.0.
         max_base_yaw_rate: base angular speed limit (rad/s).
         accel_scale: joint acceleration limit as a multiple of the velocity limit.
         check_step_s: time resolution of the dense collision check after retiming.
+        standoff_distances: base centre distances out from a receptacle's edge (m).
+        max_standoffs: standoff poses tried per pick or place.
+        max_reach_height_m: surfaces above this height are unreachable.
+        lift_height_m: lift after grasping / height of the pre-place pose (m).
+        approach_distance_m: pre-grasp and retreat distance along the approach (m).
+        place_drop_m: the object is released this far above the surface (m).
+        place_samples: candidate spots sampled on the target surface.
+        place_edge_margin_m: keep placed objects this far in from the surface edge.
+        object_clearance_m: keep placed objects this far from other objects.
+        carry_height_m: grasp-frame height while carrying an object.
+        gripper_time_s: duration of a gripper open/close motion.
+        settle_time_s: physics time after release before the outcome is judged.
+        upright_tolerance_rad: the placed object's tilt allowed for success.
     """
 
     arm_planner: str = "RRTConnect"
@@ -29,8 +44,23 @@ class PlanningConfig:
     base_time_limit_s: float = 1.0
     padding_m: float = 0.01
     edge_step_rad: float = 0.05
+    base_edge_step_m: float = 0.05
     ik_attempts: int = 8
+    ik_budget: int = 160
     max_base_speed: float = 0.6
     max_base_yaw_rate: float = 1.0
     accel_scale: float = 1.5
     check_step_s: float = 0.02
+    standoff_distances: tuple[float, ...] = (0.42, 0.52, 0.65)
+    max_standoffs: int = 12
+    max_reach_height_m: float = 1.6
+    lift_height_m: float = 0.08
+    approach_distance_m: float = 0.10
+    place_drop_m: float = 0.012
+    place_samples: int = 6
+    place_edge_margin_m: float = 0.05
+    object_clearance_m: float = 0.03
+    carry_height_m: float = 1.05
+    gripper_time_s: float = 0.6
+    settle_time_s: float = 0.6
+    upright_tolerance_rad: float = 0.2

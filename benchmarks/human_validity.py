@@ -1,0 +1,173 @@
+"""PACT/COOPERA simulated-human validation on our ten people.
+
+Generates ``--days`` days per person (12 hourly steps, 9 am .. 8 pm, scenes
+rotating by day, Type 1 and Type 2 alternating), then reports, beside the
+paper's figure (PACT Table "Validation results for the simulated-human
+protocol"):
+
+* person identification from each day's bag of intents (paper 0.995) and
+  from its bag of task object kinds (paper 0.830): logistic regression,
+  trained on the first ``train_frac`` of the days, tested on the rest;
+* Big-Five diversity: the standard deviation of each trait across people,
+  averaged over the five traits (paper 0.939);
+* temporal dependence: predicting the current intent from the day's earlier
+  intents (previous intent one-hot, bag of earlier intents, hour one-hot),
+  pooled over people, same day split: accuracy (paper 0.789) and weighted F1
+  (paper 0.790);
+* generation speed: seconds per 12-step day after the embeddings are cached.
+
+Within a day, the scene state follows the need: every task's object ends on
+its target receptacle (as the person and a perfect robot would leave it).
+
+    .venv/bin/python benchmarks/human_validity.py --days 20
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import os
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+os.environ.setdefault("HF_HUB_OFFLINE", "1")
+os.environ.setdefault("TRANSFORMERS_OFFLINE", "1")
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from sklearn.linear_model import LogisticRegression  # noqa: E402
+from sklearn.metrics import accuracy_score, f1_score  # noqa: E402
+from tqdm import tqdm  # noqa: E402
+
+from human.profiles import load_profiles  # noqa: E402
+from human.simulator import HOURS, HumanConfig, SimulatedHuman  # noqa: E402
+from human.vocabulary import TRAITS, load_vocabulary  # noqa: E402
+from pact_drake.catalog import list_scenes, load_scene  # noqa: E402
+from pact_drake.world import CollaborationType, Need, SceneCatalog  # noqa: E402
+
+PAPER = {
+    "person id from intents (accuracy)": 0.995,
+    "person id from tasks (accuracy)": 0.830,
+    "Big-Five std across people": 0.939,
+    "temporal: current intent (accuracy)": 0.789,
+    "temporal: current intent (weighted F1)": 0.790,
+}
+
+
+def apply_need(catalog: SceneCatalog, need: Need) -> SceneCatalog:
+    """The scene after the need's tasks are done: each object on its target."""
+    moved = {t.object_id: t.receptacle for t in need.tasks}
+    objects = tuple(
+        dataclasses.replace(o, receptacle=moved[o.id], xy=(0.0, 0.0)) if o.id in moved else o
+        for o in catalog.objects
+    )
+    return dataclasses.replace(catalog, objects=objects)
+
+
+def generate(days: int, seed: int, config: HumanConfig) -> tuple[list[dict], float]:
+    scenes = [load_scene(s) for s in list_scenes()]
+    records, day_times = [], []
+    people = load_profiles()
+    for person in tqdm(people, desc="people"):
+        human = SimulatedHuman(person, seed, config=config)
+        human.need_at(0, 9, scenes[0], CollaborationType.PICK_PLACE)  # warm the caches
+        for day in range(days):
+            catalog = scenes[day % len(scenes)]
+            ct = CollaborationType.PICK_PLACE if day % 2 == 0 else CollaborationType.FREE_FORM
+            t0 = time.perf_counter()
+            needs = []
+            for hour in HOURS:
+                need = human.need_at(day, hour, catalog, ct)
+                needs.append(need)
+                catalog = apply_need(catalog, need)
+            day_times.append(time.perf_counter() - t0)
+            records.append({"person": person.id, "day": day, "needs": needs})
+    return records, float(np.mean(day_times[len(people) :]))
+
+
+def _split(records: list[dict], days: int, train_frac: float) -> tuple[list[dict], list[dict]]:
+    cut = int(round(days * train_frac))
+    return [r for r in records if r["day"] < cut], [r for r in records if r["day"] >= cut]
+
+
+def _bag(items: list[str], index: dict[str, int]) -> np.ndarray:
+    v = np.zeros(len(index))
+    for i in items:
+        v[index[i]] += 1.0
+    return v
+
+
+def person_id_accuracy(train: list[dict], test: list[dict], key) -> float:
+    vocab = sorted({x for r in train + test for x in key(r)})
+    index = {x: k for k, x in enumerate(vocab)}
+    xtr = np.array([_bag(key(r), index) for r in train])
+    xte = np.array([_bag(key(r), index) for r in test])
+    clf = LogisticRegression(max_iter=5000, C=1.0)
+    clf.fit(xtr, [r["person"] for r in train])
+    return float(accuracy_score([r["person"] for r in test], clf.predict(xte)))
+
+
+def temporal_features(records: list[dict], index: dict[str, int]):
+    xs, ys = [], []
+    n = len(index)
+    for r in records:
+        ids = [need.intent.id for need in r["needs"]]
+        for k in range(1, len(ids)):
+            prev = np.zeros(n)
+            prev[index[ids[k - 1]]] = 1.0
+            hour = np.zeros(len(HOURS))
+            hour[k] = 1.0
+            xs.append(np.concatenate([prev, _bag(ids[:k], index), hour]))
+            ys.append(ids[k])
+    return np.array(xs), ys
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--days", type=int, default=20)
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--train-frac", type=float, default=0.7)
+    args = parser.parse_args()
+
+    config = HumanConfig()
+    records, sec_per_day = generate(args.days, args.seed, config)
+    train, test = _split(records, args.days, args.train_frac)
+    ours: dict[str, float] = {}
+    ours["person id from intents (accuracy)"] = person_id_accuracy(
+        train, test, lambda r: [n.intent.id for n in r["needs"]]
+    )
+    ours["person id from tasks (accuracy)"] = person_id_accuracy(
+        train, test, lambda r: [t.object_kind for n in r["needs"] for t in n.tasks]
+    )
+    profiles = load_profiles()
+    traits = np.array([[p.traits[t] for t in TRAITS] for p in profiles])
+    ours["Big-Five std across people"] = float(traits.std(axis=0).mean())
+    index = {i: k for k, i in enumerate(load_vocabulary().ids)}
+    xtr, ytr = temporal_features(train, index)
+    xte, yte = temporal_features(test, index)
+    clf = LogisticRegression(max_iter=5000, C=1.0).fit(xtr, ytr)
+    pred = clf.predict(xte)
+    ours["temporal: current intent (accuracy)"] = float(accuracy_score(yte, pred))
+    ours["temporal: current intent (weighted F1)"] = float(
+        f1_score(yte, pred, average="weighted", zero_division=0)
+    )
+    macro = float(f1_score(yte, pred, average="macro", zero_division=0))
+
+    print(f"\n{len(profiles)} people x {args.days} days, seed {args.seed}, "
+          f"train {len(train)} days / test {len(test)} days")  # fmt: skip
+    print(f"{'metric':42s} {'ours':>7s} {'paper':>7s} {'diff':>7s}")
+    for name, paper in PAPER.items():
+        print(f"{name:42s} {ours[name]:7.3f} {paper:7.3f} {ours[name] - paper:+7.3f}")
+    print(f"{'temporal: current intent (macro F1)':42s} {macro:7.3f}")
+    print(f"{'Big-Five std (sample, ddof=1)':42s} {float(traits.std(axis=0, ddof=1).mean()):7.3f}")
+    per_trait = ", ".join(f"{t} {s:.2f}" for t, s in zip(TRAITS, traits.std(axis=0), strict=True))
+    print(f"  per trait: {per_trait}")
+    distinct = np.mean([len({n.intent.id for n in r["needs"]}) for r in records])
+    print(f"distinct intents per day: {distinct:.1f} of {len(HOURS)}")
+    print(f"need generation: {sec_per_day * 1000:.1f} ms per 12-step day (embeddings cached)")
+
+
+if __name__ == "__main__":
+    main()

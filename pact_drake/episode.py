@@ -1,0 +1,662 @@
+"""The multi-day episode loop (DESIGN.md, "One step, as data").
+
+For each day of the protocol's schedule (who, where) and each hourly step:
+
+1. the person's latent Need (``human.simulator.SimulatedHuman.need_at``);
+2. the first task is performed: fidelity ``physics``/``kinematic`` plays the
+   person's motion clip in the station and perception reads what moved;
+   fidelity ``none`` builds the Observation from the first task directly
+   (:mod:`pact_drake.perception`);
+3. the robot's ask-or-act (``Robot.act``); its ``ask`` callback routes each
+   Question to ``SimulatedHuman.answer`` with the latent need, and only the
+   Answer goes back to the robot;
+4. the assistance is executed (``AssistanceExecutor``); in fidelity ``none``
+   nothing is executed and the Outcome has no goals (the paper's A_t is
+   assistance correctness; physical success is reported beside it);
+5. the judge's Feedback, the StepRecord, ``Robot.learn``;
+6. at day end ``Robot.end_of_day`` and the ask budget's reset.
+
+Scene state. Within a day the scene evolves: the person's first task and the
+robot's goals move objects, and the current scene catalog (objects on the
+receptacles where they now rest) is what the person and the robot see next.
+An object that ends up on no receptacle (dropped) is put back where it last
+rested before the next step. At the start of every day the scene is reset to
+its catalog (and the person and the robot to their start poses).
+
+Checkpoints. After every step the record is appended to ``records.jsonl``
+and a checkpoint is written (robot.save, the simulated people's state, the
+scene state, the budget, the next step): a killed run resumes where it
+stopped and gives the same records as an uninterrupted one (every per-step
+random stream is derived from ``random_seed`` and the step's day and index).
+
+Failures. An exception in a component (planning, execution, robot, judge)
+is caught, written to ``StepRecord.errors`` (``"phase: Type: message"``)
+and the episode goes on with an empty result for that phase.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import pickle
+import time
+import traceback
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from pact_drake import metrics
+from pact_drake.catalog import load_object_kinds, load_scene, receptacle_under, world_to_surface
+from pact_drake.perception import PerceptionConfig, observe_scene, observe_task
+from pact_drake.protocol import DayPlan, day_schedule, hours
+from pact_drake.run_dir import RunDir, RunDirError
+from pact_drake.seeding import derive_seed
+from pact_drake.world import (
+    Answer,
+    Assistance,
+    CollaborationType,
+    Feedback,
+    GoalOutcome,
+    Intent,
+    Need,
+    Observation,
+    Outcome,
+    Question,
+    SceneCatalog,
+    StageRecord,
+    StepRecord,
+    Task,
+)
+
+FIDELITIES = ("physics", "kinematic", "none")
+
+
+class EpisodeError(RuntimeError):
+    """An episode that cannot start (bad scenario, refused run directory)."""
+
+
+@dataclass
+class EpisodeResult:
+    """What :func:`run_episode` returns."""
+
+    run_dir: Path
+    records: list[StepRecord]
+    summary: dict[str, Any]
+    wall_time_s: float
+    resumed_from: int = 0  # steps already done when this call started
+    complete: bool = True
+    day_stats: list[dict[str, float]] = field(default_factory=list)
+
+
+# --------------------------------------------------------------------------
+# Scene state bookkeeping (catalog of where objects rest now)
+# --------------------------------------------------------------------------
+
+
+def move_object(catalog: SceneCatalog, object_id: str, receptacle: str,
+                xy: tuple[float, float] = (0.0, 0.0), yaw: float = 0.0) -> SceneCatalog:
+    """The catalog with one object resting on another receptacle."""
+    objects = tuple(
+        dataclasses.replace(o, receptacle=receptacle, xy=(float(xy[0]), float(xy[1])),
+                            yaw=float(yaw))
+        if o.id == object_id else o
+        for o in catalog.objects
+    )
+    return dataclasses.replace(catalog, objects=objects)
+
+
+def _objects_state(catalog: SceneCatalog) -> list[list]:
+    return [[o.id, o.receptacle, list(o.xy), o.yaw] for o in catalog.objects]
+
+
+def _restore_objects(catalog: SceneCatalog, state: list[list]) -> SceneCatalog:
+    for oid, rec, xy, yaw in state:
+        catalog = move_object(catalog, oid, rec, tuple(xy), yaw)
+    return catalog
+
+
+def _empty_stage(stage: str) -> StageRecord:
+    return StageRecord(stage=stage, candidates=(), asked=False, policy_wanted_ask=False,
+                       ask_probability=None, question=None, answer=None, final=())
+
+
+def _error(phase: str, exc: BaseException) -> str:
+    return f"{phase}: {type(exc).__name__}: {exc}"
+
+
+# --------------------------------------------------------------------------
+# The runner
+# --------------------------------------------------------------------------
+
+
+class Episode:
+    """One episode's live state; :func:`run_episode` drives it."""
+
+    def __init__(self, scenario, run_dir: RunDir, *, perception: PerceptionConfig | None = None,
+                 robot_factory: Callable[..., Any] | None = None, logger: Any = None) -> None:
+        ep = scenario.episode
+        if ep.fidelity not in FIDELITIES:
+            raise EpisodeError(f"episode.fidelity '{ep.fidelity}' is not one of {FIDELITIES}")
+        self.scenario = scenario
+        self.run_dir = run_dir
+        self.seed = int(scenario.random_seed)
+        self.fidelity = ep.fidelity
+        self.collaboration = CollaborationType(int(ep.collaboration))
+        self.hours = [ep.first_hour + k for k in range(len(hours(ep.steps_per_day)))]
+        self.schedule: list[DayPlan] = day_schedule(ep.setting, ep.days, ep.person,
+                                                    scenario.station.scene)
+        self.perception = perception or PerceptionConfig()
+        self.kinds = load_object_kinds()
+        self.run_id = (f"{scenario.name}-{ep.method}-type{int(ep.collaboration)}-{ep.setting}-"
+                       f"seed{self.seed}")
+        self._robot_factory = robot_factory
+        self.logger = logger  # pact_drake.episode_logger.EpisodeLogger or None
+        self._current_need: Need | None = None
+        self.humans: dict[str, Any] = {}
+        self.labels: dict[str, str] = {}
+        self.robot = self._make_robot()
+        from reasoning.ask_policy import Budget
+
+        self.budget = Budget(int(ep.ask_budget))
+        self.catalog: SceneCatalog | None = None
+        self.scene: str | None = None
+        self.person_pose: tuple[float, float, float] | None = None
+        self.station = None
+        self.executor = None
+        self.station_scene: str | None = None
+        self.next_step = 0
+        self.day_stats: list[dict[str, float]] = []
+
+    # --- components ----------------------------------------------------------
+    def _make_robot(self):
+        ep = self.scenario.episode
+        if self._robot_factory is not None:
+            return self._robot_factory(self)
+        from reasoning.config import RobotConfig
+        from reasoning.methods import get_method, make_robot
+
+        spec = get_method(ep.method)
+        config = RobotConfig(c_ask=ep.c_ask, c_err=ep.c_err)
+        oracle = (lambda: self._current_need) if spec.needs_oracle else None
+        backend = self._backend() if spec.needs_backend else None
+        return make_robot(ep.method, config, derive_seed(self.seed, "robot"), oracle=oracle,
+                          backend=backend)
+
+    def _backend(self):
+        """The LLM backend of prompting methods.
+
+        ``PACT_LLM_BACKEND`` picks ``openai`` (any OpenAI-compatible server at
+        ``PACT_LLM_BASE_URL``, e.g. vLLM) or ``llama_cpp`` (the in-process GGUF
+        model); default: openai when ``PACT_LLM_BASE_URL`` is set, else llama_cpp.
+        """
+        import os
+
+        from reasoning.backends import make_backend
+
+        kind = os.environ.get("PACT_LLM_BACKEND") or (
+            "openai" if os.environ.get("PACT_LLM_BASE_URL") else "llama_cpp")
+        try:
+            return make_backend(kind)
+        except Exception as exc:
+            raise EpisodeError(
+                f"method '{self.scenario.episode.method}' needs an LLM backend; {kind} failed: "
+                f"{exc} (set PACT_LLM_BASE_URL to an OpenAI-compatible server, or install the "
+                "llm extra for llama_cpp)") from exc
+
+    def human(self, person: str):
+        if person not in self.humans:
+            from human.profiles import load_profile
+            from human.simulator import SimulatedHuman
+
+            profile = load_profile(person)
+            self.humans[person] = SimulatedHuman(profile, derive_seed(self.seed, "human", person))
+            self.labels[person] = str(getattr(profile, "name", person))
+        return self.humans[person]
+
+    def _ensure_station(self, scene: str) -> None:
+        if self.fidelity == "none" or self.station_scene == scene:
+            return
+        from pact_drake.execution import AssistanceExecutor
+        from pact_drake.station import build_station
+
+        scenario = dataclasses.replace(
+            self.scenario, station=dataclasses.replace(self.scenario.station, scene=scene))
+        self.station = build_station(
+            scenario, **(self.logger.station_kwargs() if self.logger is not None else {}))
+        if self.logger is not None:
+            self.logger.on_station(self.station)
+        self._fetch_q0 = self.station.fetch_positions()
+        self.executor = AssistanceExecutor(self.station, scenario.planning,
+                                           derive_seed(self.seed, "execution", scene),
+                                           self.fidelity)
+        self.station_scene = scene
+
+    # --- scene state -----------------------------------------------------------
+    def _start_day(self, plan: DayPlan) -> None:
+        """Reset the scene to its catalog, the person to the start pose."""
+        self.scene = plan.scene
+        self.catalog = load_scene(plan.scene)
+        self.person_pose = tuple(self.catalog.person_start)
+        self.budget.reset()
+        if self.fidelity != "none":
+            self._ensure_station(plan.scene)
+            self._reset_station()
+
+    def _reset_station(self) -> None:
+        """Objects to their catalog poses, the person and the Fetch to their starts."""
+        from pact_drake.motion import standing_pose
+
+        st = self.station
+        for o in self.catalog.objects:
+            self._place_object(o.id)
+        st.set_person_pose(standing_pose(*self.catalog.person_start))
+        st.set_fetch_positions(self._fetch_q0)
+
+    def _place_object(self, object_id: str) -> None:
+        """Teleport an object to its resting pose in the current catalog."""
+        from pydrake.math import RigidTransform, RollPitchYaw
+
+        from pact_drake.catalog import resting_pose
+
+        p, yaw = resting_pose(self.catalog, self.kinds, object_id)
+        self.station.set_object_pose(object_id, RigidTransform(RollPitchYaw(0, 0, yaw), p))
+
+    def _object_positions(self) -> dict[str, tuple[float, float, float]]:
+        return {o.id: tuple(float(x) for x in self.station.object_pose(o.id).translation())
+                for o in self.catalog.objects}
+
+    def _sync_catalog_from_station(self, positions: dict[str, tuple]) -> None:
+        """Objects on a receptacle update the catalog; dropped ones go back."""
+        for o in self.catalog.objects:
+            p = positions[o.id]
+            half = self.kinds[o.kind].size[2] / 2
+            rec = receptacle_under(self.catalog, p, half, self.perception.receptacle_tol_m)
+            if rec is not None:
+                self.catalog = move_object(self.catalog, o.id, rec.id,
+                                           world_to_surface(rec, (p[0], p[1])), o.yaw)
+            else:
+                self._place_object(o.id)
+
+    # --- one step -----------------------------------------------------------------
+    def step(self, index: int) -> StepRecord:
+        n_hours = len(self.hours)
+        day, k = divmod(index, n_hours)
+        plan = self.schedule[day]
+        hour = self.hours[k]
+        if k == 0:
+            self._start_day(plan)
+        if self.logger is not None:
+            self.logger.on_step_start(index, day, hour)
+        human = self.human(plan.person)
+        errors: list[str] = []
+        timings: dict[str, float] = {}
+        t = time.perf_counter()
+
+        # 1. the latent need
+        try:
+            need = human.need_at(day, hour, self.catalog, self.collaboration)
+            first: Task = human.first_task(need)
+        except Exception as exc:
+            return self._failed_need_record(index, day, hour, plan, _error("need", exc))
+        self._current_need = need
+        self._log("need", need)
+        timings["need_s"] = time.perf_counter() - t
+
+        # 2. the first task, performed and perceived
+        t = time.perf_counter()
+        try:
+            observation = self._perform_first_task(day, k, hour, first)
+        except Exception as exc:  # a failing clip: perceive from the task itself
+            errors.append(_error("first_task", exc))
+            observation = observe_task(day=day, hour=hour, catalog=self.catalog,
+                                       collaboration=self.collaboration, task=first)
+            self.catalog = self._apply_first_task(first)
+        self._log("observation", observation)
+        timings["first_task_s"] = time.perf_counter() - t
+
+        # 3. ask-or-act
+        t = time.perf_counter()
+
+        def ask(question: Question) -> Answer:
+            self._log("question", question)
+            answer = human.answer(question, need)
+            self._log("answer", answer)
+            return answer
+
+        step = None
+        try:
+            step = self.robot.act(observation, self.catalog, ask, self.budget,
+                                  self.labels[plan.person])
+            intent_stage, task_stage, assistance = step.intent_stage, step.task_stage, \
+                step.assistance
+        except Exception as exc:
+            errors.append(_error("robot", exc))
+            intent_stage, task_stage = _empty_stage("intent"), _empty_stage("task")
+            assistance = Assistance(goals=())
+        timings["robot_s"] = time.perf_counter() - t
+        for topic, payload in (("intent_stage", intent_stage), ("task_stage", task_stage),
+                               ("assistance", assistance)):
+            self._log(topic, payload)
+
+        # 4. execution
+        t = time.perf_counter()
+        outcome = self._execute(assistance, errors)
+        self._log("outcome", outcome)
+        timings["execution_s"] = time.perf_counter() - t
+
+        # 5. judge, record, learn
+        t = time.perf_counter()
+        feedback_before = None
+        try:
+            feedback, feedback_before = self._judge(need, intent_stage, task_stage)
+        except Exception as exc:
+            errors.append(_error("judge", exc))
+            feedback = Feedback(intent_correct=False, task_correct=(False,) * len(task_stage.final),
+                                task_recall=(False,) * max(len(need.tasks) - 1, 0),
+                                assistance_score=0.0, intent_ask_needed=False,
+                                task_ask_needed=False)
+        self._log("feedback", feedback)
+        timings["judge_s"] = time.perf_counter() - t
+        t = time.perf_counter()
+        if step is not None:
+            try:
+                self.robot.learn(step, feedback)
+            except Exception as exc:
+                errors.append(_error("learn", exc))
+        timings["learn_s"] = time.perf_counter() - t
+        record = StepRecord(
+            run_id=self.run_id, method=self.scenario.episode.method, day=day, hour=hour,
+            step=index, person=plan.person, scene=plan.scene, collaboration=self.collaboration,
+            need=need, observation=observation, intent_stage=intent_stage,
+            task_stage=task_stage, assistance=assistance, outcome=outcome, feedback=feedback,
+            budget_left=self.budget.left, timings=timings, errors=tuple(errors),
+            feedback_before_ask=feedback_before,
+        )
+        # 6. day end
+        if k == n_hours - 1:
+            t = time.perf_counter()
+            stats = self._end_day(day)
+            if "error" in stats:
+                record = dataclasses.replace(record, errors=record.errors + (stats["error"],))
+            record = dataclasses.replace(
+                record, timings={**record.timings, "end_of_day_s": time.perf_counter() - t})
+        for e in record.errors:
+            self.run_dir.log(f"step {index} (day {day} {hour}:00): {e}")
+        return record
+
+    def _log(self, topic: str, payload: Any) -> None:
+        """Hand one of the step's events to the logger (when there is one)."""
+        if self.logger is not None:
+            self.logger.on_event(topic, payload)
+
+    def _failed_need_record(self, index: int, day: int, hour: int, plan: DayPlan,
+                            error: str) -> StepRecord:
+        """A step whose need could not be generated: recorded, nothing else happens."""
+        self.run_dir.log(f"step {index} (day {day} {hour}:00): {error}")
+        need = Need(intent=Intent(id="", text=""), tasks=(), collaboration=self.collaboration)
+        observation = Observation(
+            day=day, hour=hour, scene=plan.scene, collaboration=self.collaboration,
+            person_room="", activity="", moved_object=None, moved_from=None, moved_to=None,
+            interacted=None, held_object=None, task_text=None)
+        feedback = Feedback(intent_correct=False, task_correct=(), task_recall=(),
+                            assistance_score=0.0, intent_ask_needed=False,
+                            task_ask_needed=False)
+        record = StepRecord(
+            run_id=self.run_id, method=self.scenario.episode.method, day=day, hour=hour,
+            step=index, person=plan.person, scene=plan.scene, collaboration=self.collaboration,
+            need=need, observation=observation, intent_stage=_empty_stage("intent"),
+            task_stage=_empty_stage("task"), assistance=Assistance(goals=()),
+            outcome=Outcome(fidelity=self.fidelity, goals=()), feedback=feedback,
+            budget_left=self.budget.left, errors=(error,))
+        if index % len(self.hours) == len(self.hours) - 1:
+            self._end_day(day)
+        return record
+
+    def _end_day(self, day: int) -> dict[str, Any]:
+        try:
+            stats: dict[str, Any] = dict(self.robot.end_of_day(day) or {})
+        except Exception as exc:
+            stats = {"error": _error("end_of_day", exc)}
+        stats["day"] = day
+        self.day_stats.append(stats)
+        self.run_dir.log(f"day {day} end: {stats}")
+        return stats
+
+    def _apply_first_task(self, first: Task) -> SceneCatalog:
+        if first.kind == "pick_place":
+            return move_object(self.catalog, first.object_id, first.receptacle)
+        return self.catalog
+
+    def _perform_first_task(self, day: int, k: int, hour: int, first: Task) -> Observation:
+        if self.fidelity == "none":
+            obs = observe_task(day=day, hour=hour, catalog=self.catalog,
+                               collaboration=self.collaboration, task=first)
+            self.catalog = self._apply_first_task(first)
+            return obs
+        from human.motion import clip_for_task
+
+        clip = clip_for_task(first, self.catalog, self.kinds, self.person_pose,
+                             derive_seed(self.seed, "motion", day, k))
+        before = self._object_positions()
+        self.station.play_clip(clip)
+        after = self._object_positions()
+        if clip.pelvis:
+            x, y, _, yaw = clip.pelvis[-1]
+            self.person_pose = (float(x), float(y), float(yaw))
+        obs = observe_scene(
+            day=day, hour=hour, catalog=self.catalog, kinds=self.kinds,
+            collaboration=self.collaboration, before=before, after=after, clip=clip,
+            activity="pick_place" if first.kind == "pick_place" else (first.motion or first.kind),
+            task_text=first.text, config=self.perception)
+        self._sync_catalog_from_station(after)
+        return obs
+
+    def _execute(self, assistance: Assistance, errors: list[str]) -> Outcome:
+        if self.fidelity == "none" or not assistance.goals:
+            return Outcome(fidelity=self.fidelity, goals=())
+        try:
+            outcome = self.executor.execute(assistance)
+        except Exception as exc:
+            errors.append(_error("execution", exc))
+            return Outcome(fidelity=self.fidelity, goals=tuple(
+                GoalOutcome(goal=g, success=False, reason="exception") for g in assistance.goals))
+        for g in outcome.goals:
+            if not g.success:
+                errors.append(f"goal {g.goal.kind} {g.goal.object_id} -> {g.goal.receptacle}: "
+                              f"{g.reason}")
+        self._sync_catalog_from_station(self._object_positions())
+        return outcome
+
+    def _judge(self, need: Need, intent_stage: StageRecord, task_stage: StageRecord
+               ) -> tuple[Feedback, Feedback | None]:
+        """The judge's Feedback on the final sets, and on the kept-before-ask sets if asked."""
+        from human.judge import judge
+
+        kept_i = tuple(s.candidate for s in intent_stage.candidates if s.kept)
+        kept_t = tuple(s.candidate for s in task_stage.candidates if s.kept)
+        args = (tuple(intent_stage.candidates), tuple(task_stage.candidates), kept_i, kept_t,
+                self.catalog)
+        feedback = judge(need, tuple(intent_stage.final), tuple(task_stage.final), *args)
+        before = None
+        if intent_stage.asked or task_stage.asked:
+            before_i = kept_i if intent_stage.asked else tuple(intent_stage.final)
+            before_t = kept_t if task_stage.asked else tuple(task_stage.final)
+            before = judge(need, before_i, before_t, *args)
+        return feedback, before
+
+    # --- checkpoints ------------------------------------------------------------
+    def checkpoint(self, n_records: int) -> None:
+        tmp = self.run_dir.checkpoint_tmp()
+        self.robot.save(tmp / "robot")
+        humans = {p: h.state_dict() for p, h in self.humans.items()}
+        with open(tmp / "humans.pkl", "wb") as f:
+            pickle.dump(humans, f)
+        state = {
+            "next_step": self.next_step,
+            "records": n_records,
+            "scene": self.scene,
+            "objects": _objects_state(self.catalog) if self.catalog else None,
+            "person_pose": list(self.person_pose) if self.person_pose else None,
+            "budget_used": self.budget.used,
+            "day_stats": self.day_stats,
+        }
+        if self.station is not None:
+            state["station"] = self._station_state()
+        self.run_dir.commit_checkpoint(tmp, state)
+
+    def _station_state(self) -> dict[str, Any]:
+        """The station's full simulated state: time, plant q and v, the person, the Fetch hold."""
+        st = self.station
+        ctx = st.plant_context()
+        return {
+            "time": float(st.time),
+            "q": [float(x) for x in st.plant.GetPositions(ctx)],
+            "v": [float(x) for x in st.plant.GetVelocities(ctx)],
+            "person": [float(x) for x in st.person_pose()],
+            "fetch_hold": [float(x) for x in st.fetch_positions()],
+        }
+
+    def _restore_station(self, state: dict[str, Any]) -> None:
+        import numpy as np
+
+        st = self.station
+        st.context.SetTime(state["time"])
+        ctx = st.plant_context()
+        st.plant.SetPositions(ctx, np.array(state["q"]))
+        st.plant.SetVelocities(ctx, np.array(state["v"]))
+        st.set_person_pose(np.array(state["person"]))
+        st.hold_fetch(np.array(state["fetch_hold"]))
+        st.simulator.Initialize()
+
+    def restore(self, ckpt: Path) -> int:
+        state = self.run_dir.read_checkpoint_state(ckpt)
+        self.robot.load(ckpt / "robot")
+        with open(ckpt / "humans.pkl", "rb") as f:
+            humans = pickle.load(f)
+        for person, hstate in humans.items():
+            self.human(person).load_state_dict(hstate)
+        self.next_step = int(state["next_step"])
+        self.day_stats = list(state.get("day_stats", []))
+        if state.get("scene") is not None:
+            self.scene = state["scene"]
+            self.catalog = _restore_objects(load_scene(self.scene), state["objects"])
+            self.person_pose = tuple(state["person_pose"]) if state["person_pose"] else None
+            self.budget.used = int(state["budget_used"])
+            if self.fidelity != "none":
+                self._ensure_station(self.scene)
+                self._restore_station(state["station"])
+        return int(state["records"])
+
+    @property
+    def total_steps(self) -> int:
+        return len(self.schedule) * len(self.hours)
+
+
+# --------------------------------------------------------------------------
+# Entry point
+# --------------------------------------------------------------------------
+
+
+def scenario_yaml(scenario) -> str:
+    from pact_drake.scenario import scenario_to_dict
+
+    return yaml.safe_dump(scenario_to_dict(scenario), sort_keys=False)
+
+
+def _meta(scenario) -> dict[str, Any]:
+    ep = scenario.episode
+    return {"method": ep.method, "setting": ep.setting, "collaboration": int(ep.collaboration),
+            "seed": int(scenario.random_seed), "fidelity": ep.fidelity, "days": ep.days,
+            "steps_per_day": ep.steps_per_day, "scenario": scenario.name,
+            "person": ep.person, "scene": scenario.station.scene}
+
+
+def run_episode(
+    scenario,
+    run_dir: str | Path | RunDir,
+    *,
+    progress: bool = True,
+    resume: bool = True,
+    after_step: Callable[[int], None] | None = None,
+    robot_factory: Callable[..., Any] | None = None,
+    logger: Any = None,
+) -> EpisodeResult:
+    """Run (or resume) one episode into ``run_dir``; see the module docstring.
+
+    ``resume``: continue an existing run directory from its checkpoint
+    (refused if its scenario differs); without it an existing run is an
+    error. ``after_step(index)`` is called after each step's checkpoint (a
+    test hook: raising there stops the run like a kill). ``logger``: an
+    :class:`~pact_drake.episode_logger.EpisodeLogger` (the caller closes it) or a
+    :class:`~pact_drake.episode_logger.LoggingConfig` (a logger is made in the run
+    directory and closed at the end): MCAP, Meshcat live and recordings.
+    """
+    t_start = time.perf_counter()
+    rd = run_dir if isinstance(run_dir, RunDir) else RunDir(run_dir)
+    text = scenario_yaml(scenario)
+    resumed_from = 0
+    if rd.exists():
+        if not resume:
+            raise RunDirError(f"{rd.path} already holds a run; pass resume=True or a new dir")
+        rd.read_meta()  # version check
+        if rd.scenario_path.read_text() != text:
+            raise RunDirError(
+                f"{rd.path} holds a run of a different scenario; resume it with the same "
+                f"scenario ({rd.scenario_path}) or choose a new directory")
+    else:
+        rd.create(_meta(scenario), text)
+    own_logger = None
+    if logger is not None and not hasattr(logger, "on_step_end"):
+        from pact_drake.episode_logger import EpisodeLogger
+
+        logger = own_logger = EpisodeLogger(rd.path, logger, scenario=scenario)
+    episode = Episode(scenario, rd, robot_factory=robot_factory, logger=logger)
+    if rd.meta_path.exists() and (ckpt := rd.latest_checkpoint()) is not None:
+        n = episode.restore(ckpt)
+        rd.truncate_records(n)
+        resumed_from = episode.next_step
+        rd.log(f"resumed at step {resumed_from} from {ckpt.name}")
+    else:
+        rd.truncate_records(0)
+        rd.log("started")
+    n_records = resumed_from
+    total = episode.total_steps
+    bar = None
+    if progress:
+        from tqdm import tqdm
+
+        bar = tqdm(total=total, initial=resumed_from, unit="step",
+                   desc=f"{scenario.episode.method} {scenario.episode.setting}")
+    try:
+        for index in range(resumed_from, total):
+            try:
+                record = episode.step(index)
+            except Exception as exc:  # a bug in the loop itself: log it and stop
+                rd.log(f"step {index} failed: {_error('step', exc)}\n{traceback.format_exc()}")
+                raise
+            if logger is not None:
+                logger.on_step_end(record)
+            rd.append_record(record)
+            n_records += 1
+            episode.next_step = index + 1
+            episode.checkpoint(n_records)
+            if bar is not None:
+                bar.update(1)
+            if after_step is not None:
+                after_step(index)
+    finally:
+        if bar is not None:
+            bar.close()
+        if own_logger is not None:
+            own_logger.close()
+    records = rd.read_records()
+    summary = metrics.summarize(records)
+    summary.update(metrics.post_ask_gains(records))
+    rd.write_metrics(summary, metrics.per_day(records), metrics.per_step(records))
+    wall = time.perf_counter() - t_start
+    rd.update_meta(status="complete", steps=len(records), wall_time_s=wall)
+    return EpisodeResult(run_dir=rd.path, records=records, summary=summary, wall_time_s=wall,
+                         resumed_from=resumed_from, complete=True,
+                         day_stats=list(episode.day_stats))

@@ -1,0 +1,267 @@
+"""The Drake side of MCAP logging: scene geometry and a streaming LeafSystem.
+
+:class:`McapStreamSystem` has a periodic publish event that writes, at the
+simulated time of each tick (``SimClock``):
+
+* ``/tf`` (``foxglove.FrameTransforms``): every plant body that is not welded to the
+  world (``fetch/<link>``, ``objects/<id>``), read from the plant's ``body_poses``
+  output, plus the person's links (``humanoid/<link>``) from its ``person_pose``;
+* ``/joint_states`` (``foxglove.JointStates``): the Fetch's q and v from its state;
+* ``/person/joint_states``: the person's 18-vector pose (x, y, z, yaw, joints).
+
+:func:`scene_entities` turns the SceneGraph's illustration geometry (boxes,
+cylinders, spheres, capsules, ellipsoids) of every body and of the person into
+frame-locked ``foxglove.SceneEntity`` messages for ``/scene``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+
+import numpy as np
+from pydrake.common.value import AbstractValue
+from pydrake.geometry import (
+    Box,
+    Capsule,
+    Cylinder,
+    Ellipsoid,
+    FrameId,
+    Role,
+    SceneGraph,
+    SceneGraphInspector,
+    Sphere,
+)
+from pydrake.math import RigidTransform
+from pydrake.multibody.plant import MultibodyPlant
+from pydrake.multibody.tree import Body, BodyIndex, ModelInstanceIndex
+from pydrake.systems.framework import Context, DiagramBuilder, EventStatus, LeafSystem
+
+from pact_drake.mcap_log import (
+    WORLD_FRAME,
+    McapConfig,
+    McapLog,
+    Pose,
+    Primitive,
+    SimClock,
+    Topics,
+    frame_transforms,
+    joint_states,
+    scene_entity,
+)
+from pact_drake.world import HUMANOID_JOINTS
+
+PERSON_PREFIX = "humanoid"
+PERSON_POSE_NAMES: tuple[str, ...] = ("x", "y", "z", "yaw") + HUMANOID_JOINTS
+DEFAULT_RGBA = (0.7, 0.7, 0.7, 1.0)
+
+
+def pose_of(X: RigidTransform) -> Pose:
+    """(translation, quaternion wxyz) of a RigidTransform."""
+    q = X.rotation().ToQuaternion()
+    return tuple(X.translation()), (q.w(), q.x(), q.y(), q.z())
+
+
+def body_frame_name(plant: MultibodyPlant, body: Body) -> str:
+    """The tf frame of a plant body: ``<model instance>/<body>`` (``world`` for the world)."""
+    if body.index() == plant.world_body().index():
+        return WORLD_FRAME
+    return f"{plant.GetModelInstanceName(body.model_instance())}/{body.name()}"
+
+
+def person_frame_name(link: str) -> str:
+    return f"{PERSON_PREFIX}/{link}"
+
+
+def is_welded_to_world(plant: MultibodyPlant, body: Body) -> bool:
+    world = plant.world_body()
+    return body.index() == world.index() or any(
+        b.index() == world.index() for b in plant.GetBodiesWeldedTo(body))
+
+
+# --------------------------------------------------------------------------
+# Geometry -> Foxglove primitives
+# --------------------------------------------------------------------------
+
+
+def _rgba(inspector: SceneGraphInspector, geometry_id) -> tuple[float, float, float, float]:
+    props = inspector.GetIllustrationProperties(geometry_id)
+    if props is not None and props.HasProperty("phong", "diffuse"):
+        c = props.GetProperty("phong", "diffuse")
+        return (c.r(), c.g(), c.b(), c.a())
+    return DEFAULT_RGBA
+
+
+def shape_primitives(inspector: SceneGraphInspector, geometry_id) -> list[Primitive]:
+    """Primitives of one geometry in its frame (meshes and half-spaces are skipped)."""
+    shape = inspector.GetShape(geometry_id)
+    X_FG = inspector.GetPoseInFrame(geometry_id)
+    rgba = _rgba(inspector, geometry_id)
+    if isinstance(shape, Box):
+        return [Primitive("box", (shape.width(), shape.depth(), shape.height()), pose_of(X_FG),
+                          rgba)]
+    if isinstance(shape, Cylinder):
+        d = 2 * shape.radius()
+        return [Primitive("cylinder", (d, d, shape.length()), pose_of(X_FG), rgba)]
+    if isinstance(shape, Sphere):
+        d = 2 * shape.radius()
+        return [Primitive("sphere", (d, d, d), pose_of(X_FG), rgba)]
+    if isinstance(shape, Ellipsoid):
+        return [Primitive("sphere", (2 * shape.a(), 2 * shape.b(), 2 * shape.c()),
+                          pose_of(X_FG), rgba)]
+    if isinstance(shape, Capsule):
+        d, half = 2 * shape.radius(), shape.length() / 2
+        caps = [X_FG @ RigidTransform([0, 0, s * half]) for s in (-1, 1)]
+        return [Primitive("cylinder", (d, d, shape.length()), pose_of(X_FG), rgba)] + [
+            Primitive("sphere", (d, d, d), pose_of(X), rgba) for X in caps]
+    return []
+
+
+def _frame_primitives(inspector: SceneGraphInspector, frame_id: FrameId) -> list[Primitive]:
+    out: list[Primitive] = []
+    for gid in inspector.GetGeometries(frame_id, Role.kIllustration):
+        out.extend(shape_primitives(inspector, gid))
+    return out
+
+
+def scene_entities(plant: MultibodyPlant, scene_graph: SceneGraph, log_time_ns: int,
+                   person_frames: list | None = None) -> list:
+    """``foxglove.SceneEntity`` per body with illustration geometry, and per person link.
+
+    ``person_frames``: the animator's ``geometry_frames`` ((body, FrameId) pairs).
+    """
+    inspector = scene_graph.model_inspector()
+    entities = []
+    for index in _body_indices(plant):
+        body = plant.get_body(index)
+        frame_id = plant.GetBodyFrameIdIfExists(body.index())
+        if frame_id is None:
+            continue
+        primitives = _frame_primitives(inspector, frame_id)
+        if not primitives:
+            continue
+        frame = body_frame_name(plant, body)
+        model = plant.GetModelInstanceName(body.model_instance())
+        entities.append(scene_entity(f"body/{frame}", frame, primitives, log_time_ns,
+                                     metadata={"model": model, "body": body.name()}))
+    for body, frame_id in person_frames or []:
+        primitives = _frame_primitives(inspector, frame_id)
+        if primitives:
+            frame = person_frame_name(body.name())
+            entities.append(scene_entity(f"body/{frame}", frame, primitives, log_time_ns,
+                                         metadata={"model": PERSON_PREFIX,
+                                                   "body": body.name()}))
+    return entities
+
+
+# --------------------------------------------------------------------------
+# The streaming system
+# --------------------------------------------------------------------------
+
+
+class McapStreamSystem(LeafSystem):
+    """Streams body poses and joint states into an :class:`McapLog` (periodic publish).
+
+    Input ports: ``body_poses`` (the plant's, a list of RigidTransform by BodyIndex),
+    ``fetch_state`` ([q; v] of the Fetch), ``person_pose`` (18-vector, optional to
+    connect). Nothing is written while ``active`` is False or no log is attached.
+    """
+
+    def __init__(self, plant: MultibodyPlant, fetch: ModelInstanceIndex,
+                 fetch_joint_names: tuple[str, ...], clock: SimClock,
+                 config: McapConfig | None = None,
+                 person_links: Callable[[np.ndarray], Mapping[str, RigidTransform]] | None = None,
+                 log: McapLog | None = None) -> None:
+        super().__init__()
+        self.config = config or McapConfig()
+        self.clock = clock
+        self.log = log
+        self.active = True
+        self._person_links = person_links
+        self._joint_names = tuple(fetch_joint_names)
+        self._nq = plant.num_positions(fetch)
+        self._nv = plant.num_velocities(fetch)
+        moving = [plant.get_body(i) for i in _body_indices(plant)
+                  if not is_welded_to_world(plant, plant.get_body(i))]
+        self._moving = [(int(b.index()), body_frame_name(plant, b)) for b in moving]
+        self._static = [(int(plant.get_body(i).index()), body_frame_name(plant, plant.get_body(i)))
+                        for i in _body_indices(plant)
+                        if is_welded_to_world(plant, plant.get_body(i))
+                        and plant.get_body(i).index() != plant.world_body().index()]
+        self.DeclareAbstractInputPort("body_poses",
+                                      AbstractValue.Make([RigidTransform()] * plant.num_bodies()))
+        self.DeclareVectorInputPort("fetch_state", self._nq + self._nv)
+        self.DeclareVectorInputPort("person_pose", len(PERSON_POSE_NAMES))
+        self._tf_ticks = max(1, int(round(self.config.tf_period_s / self._period())))
+        self._joint_ticks = max(1, int(round(self.config.joint_period_s / self._period())))
+        self._tick = 0
+        self.DeclarePeriodicPublishEvent(self._period(), 0.0, self._on_publish)
+
+    def _period(self) -> float:
+        return min(self.config.tf_period_s, self.config.joint_period_s)
+
+    # --- what one tick writes ------------------------------------------------
+    def _on_publish(self, context: Context) -> EventStatus:
+        if self.active and self.log is not None and not self.log.closed:
+            tick = self._tick
+            self.write(context, tf=tick % self._tf_ticks == 0,
+                       joints=tick % self._joint_ticks == 0)
+            self._tick += 1
+        return EventStatus.Succeeded()
+
+    def write(self, context: Context, *, tf: bool = True, joints: bool = True,
+              static: bool = False) -> None:
+        """Write the current poses (and welded bodies' when ``static``) now."""
+        t_ns = self.clock.ns(context.get_time())
+        person = None
+        if self.config.log_person and self.get_input_port(2).HasValue(context):
+            person = self.get_input_port(2).Eval(context)
+        if tf or static:
+            X = self.get_input_port(0).Eval(context)
+            poses = {name: pose_of(X[i]) for i, name in self._moving}
+            if person is not None and self._person_links is not None:
+                for link, X_WL in self._person_links(np.asarray(person)).items():
+                    poses[person_frame_name(link)] = pose_of(X_WL)
+            self.log.write_proto(Topics.TF, frame_transforms(poses, t_ns), t_ns)
+            if static and self._static:
+                fixed = {name: pose_of(X[i]) for i, name in self._static}
+                self.log.write_proto(Topics.TF_STATIC, frame_transforms(fixed, t_ns), t_ns)
+        if joints and self.get_input_port(1).HasValue(context):
+            x = self.get_input_port(1).Eval(context)
+            q, v = x[: self._nq], x[self._nq:]
+            self.log.write_proto(Topics.JOINT_STATES, joint_states(self._joint_names, q, v, t_ns),
+                                 t_ns)
+            if person is not None:
+                self.log.write_proto(Topics.PERSON_JOINTS,
+                                     joint_states(PERSON_POSE_NAMES, person, None, t_ns), t_ns)
+
+
+def _body_indices(plant: MultibodyPlant) -> list[BodyIndex]:
+    return [BodyIndex(i) for i in range(plant.num_bodies())]
+
+
+def add_mcap_system(builder: DiagramBuilder, plant: MultibodyPlant, fetch: ModelInstanceIndex,
+                    fetch_joint_names: tuple[str, ...], clock: SimClock,
+                    config: McapConfig | None = None, *, animator=None,
+                    log: McapLog | None = None) -> McapStreamSystem:
+    """Add a :class:`McapStreamSystem` to ``builder`` and connect the plant (and the
+    person's ``HumanAnimator`` when given)."""
+    person_links = animator.kinematics.body_poses if animator is not None else None
+    system = builder.AddNamedSystem(
+        "mcap_logger", McapStreamSystem(plant, fetch, fetch_joint_names, clock, config,
+                                        person_links, log))
+    builder.Connect(plant.get_body_poses_output_port(), system.GetInputPort("body_poses"))
+    builder.Connect(plant.get_state_output_port(fetch), system.GetInputPort("fetch_state"))
+    if animator is not None:
+        builder.Connect(animator.GetOutputPort("person_pose"), system.GetInputPort("person_pose"))
+    return system
+
+
+__all__ = [
+    "McapStreamSystem",
+    "add_mcap_system",
+    "body_frame_name",
+    "person_frame_name",
+    "pose_of",
+    "scene_entities",
+    "shape_primitives",
+]

@@ -1,0 +1,308 @@
+"""Meshcat recordings: standalone HTML export, camera framing, and ``view RUN_DIR``.
+
+* :func:`export_recording`: stop the Meshcat recording, publish it and write
+  ``meshcat.StaticHtml()`` (a self-contained page with three.js inline and the
+  animation) to a file.
+* :func:`replay_mcap`: rebuild a run's station with Meshcat and replay the logged
+  ``/joint_states``, ``/person/joint_states`` and object ``/tf`` of an episode's
+  MCAP as a Meshcat animation (live, and optionally exported to HTML).
+* :func:`view_command`: the ``view`` subcommand: summarises a run directory's
+  steps, lists its recordings and MCAP logs, and replays on request.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from collections.abc import Iterator
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+OBJECT_FRAME_PREFIX = "objects/"
+
+
+def frame_camera(meshcat, catalog, height: float = 9.0) -> None:
+    """Point Meshcat's camera down at the scene's floor plan from one corner."""
+    rooms = catalog.rooms
+    if not rooms:
+        return
+    lo = np.array([min(r.box_min[0] for r in rooms), min(r.box_min[1] for r in rooms)])
+    hi = np.array([max(r.box_max[0] for r in rooms), max(r.box_max[1] for r in rooms)])
+    centre = (lo + hi) / 2
+    span = float(np.max(hi - lo))
+    camera = [centre[0] - 0.35 * span, centre[1] - 0.55 * span, max(height, 0.9 * span)]
+    meshcat.SetCameraPose(np.array(camera), np.array([centre[0], centre[1], 0.0]))
+
+
+def export_recording(meshcat, html_path: str | Path) -> Path:
+    """Stop and publish the current recording, write the standalone HTML, drop the
+    recording (so the next one starts empty); returns the file."""
+    meshcat.StopRecording()
+    meshcat.PublishRecording()
+    html_path = Path(html_path)
+    html_path.parent.mkdir(parents=True, exist_ok=True)
+    html_path.write_text(meshcat.StaticHtml(), encoding="utf-8")
+    meshcat.DeleteRecording()
+    return html_path
+
+
+# --------------------------------------------------------------------------
+# Reading an episode's MCAP back
+# --------------------------------------------------------------------------
+
+
+@dataclass
+class ReplayFrame:
+    """The logged state at one simulated instant."""
+
+    t_ns: int
+    fetch_q: np.ndarray | None = None
+    person: np.ndarray | None = None
+    objects: dict[str, tuple[np.ndarray, np.ndarray]] | None = None  # id -> (p, quat wxyz)
+
+
+def iter_mcap_messages(path: str | Path, topics: list[str] | None = None) -> Iterator:
+    """(topic, log_time_ns, decoded) for every message (JSON as dicts); a file cut short by
+    a kill is read up to its last whole chunk."""
+    from mcap.exceptions import McapError
+    from mcap.reader import NonSeekingReader
+    from mcap_protobuf.decoder import DecoderFactory
+
+    decoder = DecoderFactory()
+    with open(path, "rb") as f:
+        # Linear, in file order: works on a file without summary or footer.
+        reader = NonSeekingReader(f, validate_crcs=True, decoder_factories=[decoder])
+        try:
+            for schema, channel, message in reader.iter_messages(topics=topics,
+                                                                 log_time_order=False):
+                if channel.message_encoding == "json":
+                    yield channel.topic, message.log_time, json.loads(message.data)
+                else:
+                    decode = decoder.decoder_for(channel.message_encoding, schema)
+                    yield channel.topic, message.log_time, decode(message.data)
+        except (McapError, EOFError, ValueError, OSError):
+            return  # truncated: stop at the last readable record
+
+
+def replay_frames(mcap_path: str | Path, *, step: int | None = None,
+                  day: int | None = None) -> tuple[list[ReplayFrame], dict]:
+    """The logged frames of an episode's MCAP (of one step or day if given) and the
+    first matching ``/pact/step`` start event."""
+    from pact_drake.mcap_log import Topics
+
+    frames: dict[int, ReplayFrame] = {}
+    windows: list[tuple[int, int | None]] = []
+    start_event: dict = {}
+    topics = [Topics.STEP, Topics.JOINT_STATES, Topics.PERSON_JOINTS, Topics.TF]
+    for topic, t_ns, msg in iter_mcap_messages(mcap_path, topics):
+        if topic == Topics.STEP:
+            wanted = (step is None or msg.get("step") == step) and \
+                     (day is None or msg.get("day") == day)
+            if msg.get("event") == "start" and wanted:
+                windows.append((t_ns, None))
+                start_event = start_event or msg
+            elif msg.get("event") == "end" and wanted and windows and windows[-1][1] is None:
+                windows[-1] = (windows[-1][0], t_ns)
+            continue
+        frame = frames.setdefault(t_ns, ReplayFrame(t_ns))
+        if topic == Topics.JOINT_STATES:
+            frame.fetch_q = np.array([j.position for j in msg.joints])
+        elif topic == Topics.PERSON_JOINTS:
+            frame.person = np.array([j.position for j in msg.joints])
+        elif topic == Topics.TF:
+            frame.objects = {
+                tf.child_frame_id[len(OBJECT_FRAME_PREFIX):]: (
+                    np.array([tf.translation.x, tf.translation.y, tf.translation.z]),
+                    np.array([tf.rotation.w, tf.rotation.x, tf.rotation.y, tf.rotation.z]))
+                for tf in msg.transforms if tf.child_frame_id.startswith(OBJECT_FRAME_PREFIX)}
+    out = sorted(frames.values(), key=lambda f: f.t_ns)
+    if step is not None or day is not None:
+        out = [f for f in out if any(a <= f.t_ns <= (b if b is not None else f.t_ns)
+                                     for a, b in windows)]
+    return out, start_event
+
+
+def replay_mcap(mcap_path: str | Path, scenario, *, step: int | None = None,
+                day: int | None = None, meshcat=None, html_out: str | Path | None = None,
+                scene: str | None = None) -> tuple[object, int]:
+    """Replay the logged motion into Meshcat as an animation; returns (meshcat, frames).
+
+    The station is rebuilt from ``scenario`` (``scene`` overrides its scene, e.g. the
+    step's); every frame sets the Fetch, the person and the objects, then publishes.
+    """
+    import dataclasses
+
+    from pydrake.common.eigen_geometry import Quaternion
+    from pydrake.geometry import Meshcat
+    from pydrake.math import RigidTransform
+
+    from pact_drake.station import build_station
+
+    frames, _ = replay_frames(mcap_path, step=step, day=day)
+    if not frames:
+        raise ValueError(f"{mcap_path}: no logged motion"
+                         + (f" for step {step}" if step is not None else "")
+                         + (f" for day {day}" if day is not None else ""))
+    if scene is not None:
+        scenario = dataclasses.replace(
+            scenario, station=dataclasses.replace(scenario.station, scene=scene))
+    meshcat = meshcat or Meshcat()
+    station = build_station(scenario, meshcat=meshcat)
+    frame_camera(meshcat, station.catalog)
+    period = scenario.station.publish_period
+    meshcat.StartRecording(frames_per_second=1.0 / period,
+                           set_visualizations_while_recording=False)
+    t0 = frames[0].t_ns
+    known = set(station.object_ids())
+    count = 0
+    for frame in frames:
+        if frame.fetch_q is not None:
+            station.set_fetch_positions(frame.fetch_q)
+        if frame.person is not None:
+            station.set_person_pose(frame.person)
+        for oid, (p, q) in (frame.objects or {}).items():
+            if oid in known:
+                station.set_object_pose(oid, RigidTransform(Quaternion(q / np.linalg.norm(q)), p))
+        station.context.SetTime((frame.t_ns - t0) / 1e9)
+        station.publish()
+        count += 1
+    if html_out is not None:
+        export_recording(meshcat, html_out)
+    else:
+        meshcat.StopRecording()
+        meshcat.PublishRecording()
+    return meshcat, count
+
+
+# --------------------------------------------------------------------------
+# The ``view`` subcommand
+# --------------------------------------------------------------------------
+
+
+def add_view_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument("run_dir", type=Path, help="a run directory (written by 'run')")
+    p.add_argument("--step", type=int, default=None, help="only this step")
+    p.add_argument("--day", type=int, default=None, help="only this day")
+    p.add_argument("--live", action="store_true",
+                   help="replay the logged motion into a live Meshcat and print its URL")
+    p.add_argument("--html", type=Path, default=None,
+                   help="write the replay as a standalone Meshcat HTML file")
+    p.add_argument("--wait", type=float, default=0.0,
+                   help="with --live: seconds to keep Meshcat serving (0: until Ctrl-C)")
+    p.add_argument("--open", action="store_true",
+                   help="open the step's (or first) HTML recording in a web browser")
+
+
+def _stage_text(stage: dict) -> str:
+    final = stage.get("final") or []
+    texts = [c.get("text") or c.get("id") or "?" for c in final if isinstance(c, dict)]
+    asked = "ASKED " if stage.get("asked") else ""
+    return asked + ("; ".join(texts[:3]) or "-")
+
+
+def step_lines(records: list[dict]) -> list[str]:
+    """One line per step record: when, who, the true and inferred intent, ask, result."""
+    lines = []
+    for r in records:
+        need = (r.get("need") or {}).get("intent") or {}
+        fb = r.get("feedback") or {}
+        goals = (r.get("outcome") or {}).get("goals") or []
+        ok = sum(bool(g.get("success")) for g in goals)
+        lines.append(
+            f"step {r.get('step'):>3}  day {r.get('day')} {r.get('hour'):>2}:00  "
+            f"{r.get('person')}@{r.get('scene')}  need: {need.get('text', '?')}  "
+            f"intent: {_stage_text(r.get('intent_stage') or {})}  "
+            f"A_t={fb.get('assistance_score', 0):g}  goals {ok}/{len(goals)}"
+            + (f"  errors {len(r['errors'])}" if r.get("errors") else ""))
+    return lines
+
+
+def recordings_of(run_dir: Path) -> list[Path]:
+    return sorted((run_dir / "meshcat").glob("*.html"))
+
+
+def mcaps_of(run_dir: Path) -> list[Path]:
+    return sorted(run_dir.glob("episode*.mcap"))
+
+
+def view_command(args: argparse.Namespace) -> int:
+    """Replay a recorded episode: its steps, HTML recordings, MCAP logs (--live: Meshcat)."""
+    from pact_drake.run_dir import RunDir, RunDirError
+
+    rd = RunDir(args.run_dir)
+    try:
+        meta = rd.read_meta()
+        records = rd.read_record_dicts()
+    except RunDirError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    if args.step is not None:
+        records = [r for r in records if r.get("step") == args.step]
+    if args.day is not None:
+        records = [r for r in records if r.get("day") == args.day]
+    print(f"run {rd.path}: method {meta.get('method')}, {meta.get('setting')}, type "
+          f"{meta.get('collaboration')}, fidelity {meta.get('fidelity')}, seed "
+          f"{meta.get('seed')}, status {meta.get('status')}")
+    for line in step_lines(records):
+        print("  " + line)
+    htmls = recordings_of(rd.path)
+    if args.step is not None:
+        htmls = [h for h in htmls if h.stem == f"step_{args.step:04d}"] or htmls
+    print("recordings:" if htmls else "recordings: none (run with --record step|day)")
+    for h in htmls:
+        print(f"  {h.resolve().as_uri()}")
+    mcaps = mcaps_of(rd.path)
+    for m in mcaps:
+        print(f"MCAP (open in Foxglove): {m}")
+    if args.open and htmls:
+        import webbrowser
+
+        webbrowser.open(htmls[0].resolve().as_uri())
+    if not (args.live or args.html):
+        return 0
+    if not mcaps:
+        print(f"error: {rd.path} has no MCAP log to replay (run with MCAP logging on)",
+              file=sys.stderr)
+        return 2
+    from pact_drake.scenario import load_scenario
+
+    scenario = load_scenario(rd.scenario_path)
+    scene = records[0].get("scene") if records else None
+    try:
+        meshcat, n = replay_mcap(mcaps[-1], scenario, step=args.step, day=args.day,
+                                 html_out=args.html, scene=scene)
+    except ValueError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    print(f"replayed {n} frames from {mcaps[-1]}")
+    if args.html:
+        print(f"wrote {args.html}")
+    if args.live:
+        print(f"Meshcat: {meshcat.web_url()}  (press Ctrl-C to stop)", flush=True)
+        try:
+            deadline = time.monotonic() + args.wait if args.wait > 0 else None
+            while deadline is None or time.monotonic() < deadline:
+                time.sleep(0.5)
+        except KeyboardInterrupt:
+            pass
+    return 0
+
+
+COMMANDS = [("view", add_view_arguments, view_command)]
+
+__all__ = [
+    "COMMANDS",
+    "ReplayFrame",
+    "add_view_arguments",
+    "export_recording",
+    "frame_camera",
+    "iter_mcap_messages",
+    "replay_frames",
+    "replay_mcap",
+    "step_lines",
+    "view_command",
+]

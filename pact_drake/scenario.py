@@ -1,0 +1,334 @@
+"""The typed Scenario: one documented dataclass per component, loaded from YAML.
+
+Named scenarios live in ``models/scenarios.yaml`` (a mapping name -> scenario; YAML
+anchors and ``<<:`` merge keys let one scenario extend another). Any field can be
+overridden from the command line with ``section.field=value``::
+
+    scenario = load_scenario("quick", ["episode.days=3", "station.scene=loft"])
+
+Loading is strict: unknown keys, wrong types and malformed YAML raise
+:class:`ScenarioError`, whose message names the file, the field path and what was
+expected. (This is the ``yaml_load_typed`` pattern of Drake's hardware_sim, written
+out here so that it also handles dataclasses declared with postponed annotations,
+such as :class:`planners.config.PlanningConfig`, and reports errors by field.)
+
+No Drake import: the scenario is plain data.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import types
+import typing
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from models import model_path
+from planners.config import PlanningConfig
+
+
+class ScenarioError(ValueError):
+    """A malformed scenario or override: names the source, the field and what was expected."""
+
+    def __init__(self, source: str, field_path: str, message: str) -> None:
+        self.source = source
+        self.field = field_path
+        super().__init__(f"{source}: {field_path or '<root>'}: {message}")
+
+
+@dataclass
+class StationConfig:
+    """How the Drake station is built and simulated.
+
+    Attributes:
+        scene: scene name under ``models/scenes`` (``pact-drake scenes`` lists them).
+        time_step: discrete MultibodyPlant step (s).
+        contact_model: ``point`` (fast, the default) or ``hydroelastic_with_fallback``.
+        discrete_contact_approximation: ``sap`` (default), ``tamsi``, ``similar`` or ``lagged``.
+        object_friction: Coulomb friction of movable objects and surfaces.
+        fetch_gravity: simulate gravity on the Fetch (False: PD tracking is exact, the
+            real robot's controllers compensate gravity too).
+        arm_kp, arm_kd: PD gains of the arm and head joint actuators.
+        torso_kp, torso_kd: PD gains of the torso lift (prismatic, N/m and N s/m).
+        base_kp, base_kd: PD gains of the planar base actuators (x, y, yaw).
+        gripper_kp, gripper_kd: PD gains of the finger actuators.
+        sleep_resting_objects: let resting objects far from the robot's hand and the
+            person's hands sleep (contacts off, weight carried, exactly still); they wake
+            when a hand comes within ``wake_radius``. Cuts resting physics cost several
+            times; False simulates every object every step.
+        wake_radius: distance (m) from a hand (robot grasp frame, wrist; person's hands)
+            within which objects are awake.
+        sleep_speed: an awake object slower than this (m/s and rad/s) may fall asleep.
+        sleep_check_period: how often (s of simulated time) sleep and wake are decided.
+        settle_seconds: physics time simulated after the person sets an object down.
+        clip_step: simulation increment while playing a motion clip (s).
+        meshcat: start Meshcat and visualise the station.
+        publish_period: Meshcat publish period (s).
+    """
+
+    scene: str = "apartment"
+    time_step: float = 0.005
+    contact_model: str = "point"
+    discrete_contact_approximation: str = "sap"
+    object_friction: float = 0.8
+    fetch_gravity: bool = False
+    arm_kp: float = 400.0
+    arm_kd: float = 40.0
+    torso_kp: float = 20000.0
+    torso_kd: float = 1500.0
+    base_kp: float = 4000.0
+    base_kd: float = 800.0
+    gripper_kp: float = 300.0
+    gripper_kd: float = 10.0
+    sleep_resting_objects: bool = True
+    wake_radius: float = 0.6
+    sleep_speed: float = 0.005
+    sleep_check_period: float = 0.1
+    settle_seconds: float = 0.5
+    clip_step: float = 0.05
+    meshcat: bool = False
+    publish_period: float = 0.04
+
+
+@dataclass
+class EpisodeConfig:
+    """What one run of the PACT protocol does.
+
+    Attributes:
+        days: simulated days.
+        steps_per_day: hourly steps per day (12: 9 am to 8 pm).
+        collaboration: 1 (pick-and-place) or 2 (free-form).
+        setting: same_person_same_scene, same_person_diff_scene, diff_person_same_scene.
+        person: profile id of the simulated person.
+        method: ask method (ASK-RL, No-Ask, ASK-L2D, ZeroShot, ...).
+        fidelity: ``physics`` (simulate execution) or ``kinematic`` (same plans, no contact).
+        ask_budget: questions allowed per day.
+        c_ask: cost of asking one question.
+        c_err: cost of an error.
+        first_hour: clock hour of the first step.
+        output_dir: where runs write their records.
+    """
+
+    days: int = 1
+    steps_per_day: int = 12
+    collaboration: int = 1
+    setting: str = "same_person_same_scene"
+    person: str = "person_01"
+    method: str = "ASK-RL"
+    fidelity: str = "physics"
+    ask_budget: int = 4
+    c_ask: float = 0.3
+    c_err: float = 1.0
+    first_hour: int = 9
+    output_dir: str = "runs"
+
+
+@dataclass
+class Scenario:
+    """Everything one run needs; every random stream derives from ``random_seed``."""
+
+    name: str = "default"
+    random_seed: int = 0
+    station: StationConfig = field(default_factory=StationConfig)
+    episode: EpisodeConfig = field(default_factory=EpisodeConfig)
+    planning: PlanningConfig = field(default_factory=PlanningConfig)
+
+
+# --------------------------------------------------------------------------
+# Typed conversion
+# --------------------------------------------------------------------------
+
+
+def _hints(cls: type) -> dict[str, Any]:
+    return typing.get_type_hints(cls)
+
+
+def _type_label(tp: Any) -> str:
+    return getattr(tp, "__name__", None) or str(tp)
+
+
+def _convert(value: Any, tp: Any, source: str, path: str) -> Any:
+    """``value`` checked and converted to the annotated type ``tp``."""
+    origin = typing.get_origin(tp)
+    if origin in (typing.Union, types.UnionType):
+        args = typing.get_args(tp)
+        if value is None and type(None) in args:
+            return None
+        errors = []
+        for arg in args:
+            if arg is type(None):
+                continue
+            try:
+                return _convert(value, arg, source, path)
+            except ScenarioError as exc:
+                errors.append(str(exc))
+        raise ScenarioError(source, path, f"expected {tp}, got {value!r}")
+    if origin in (list, tuple):
+        if not isinstance(value, (list, tuple)):
+            raise ScenarioError(source, path, f"expected a list, got {_describe(value)}")
+        args = typing.get_args(tp)
+        item_tp = args[0] if args else Any
+        items = [_convert(v, item_tp, source, f"{path}[{i}]") for i, v in enumerate(value)]
+        return tuple(items) if origin is tuple else items
+    if dataclasses.is_dataclass(tp):
+        return _build(tp, value, source, path)
+    if tp is Any:
+        return value
+    if tp is bool:
+        if isinstance(value, bool):
+            return value
+        raise ScenarioError(source, path, f"expected a bool (true/false), got {_describe(value)}")
+    if tp is int:
+        if isinstance(value, int) and not isinstance(value, bool):
+            return value
+        raise ScenarioError(source, path, f"expected an int, got {_describe(value)}")
+    if tp is float:
+        if isinstance(value, (int, float)) and not isinstance(value, bool):
+            return float(value)
+        raise ScenarioError(source, path, f"expected a float, got {_describe(value)}")
+    if tp is str:
+        if isinstance(value, str):
+            return value
+        raise ScenarioError(source, path, f"expected a string, got {_describe(value)}")
+    raise ScenarioError(source, path, f"unsupported field type {_type_label(tp)}")
+
+
+def _describe(value: Any) -> str:
+    return "nothing" if value is None else f"{type(value).__name__} {value!r}"
+
+
+def _build(cls: type, data: Any, source: str, path: str, defaults: Any = None) -> Any:
+    """A ``cls`` instance from the mapping ``data`` (missing fields keep ``defaults``)."""
+    if data is None:
+        data = {}
+    if not isinstance(data, dict):
+        raise ScenarioError(source, path, f"expected a mapping for {cls.__name__}, got "
+                            f"{_describe(data)}")
+    hints = _hints(cls)
+    names = [f.name for f in dataclasses.fields(cls)]
+    base = defaults if defaults is not None else cls()
+    kwargs = {}
+    for key, value in data.items():
+        sub = f"{path}.{key}" if path else str(key)
+        if key not in hints or key not in names:
+            raise ScenarioError(source, sub, f"unknown field of {cls.__name__} (expected one "
+                                f"of: {', '.join(names)})")
+        tp = hints[key]
+        if dataclasses.is_dataclass(tp):
+            kwargs[key] = _build(tp, value, source, sub, getattr(base, key))
+        else:
+            kwargs[key] = _convert(value, tp, source, sub)
+    return dataclasses.replace(base, **kwargs)
+
+
+# --------------------------------------------------------------------------
+# Loading
+# --------------------------------------------------------------------------
+
+
+def scenarios_file() -> Path:
+    """``models/scenarios.yaml``: the named scenarios."""
+    return model_path("scenarios.yaml")
+
+
+def _read_yaml(path: Path) -> Any:
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise ScenarioError(str(path), "", f"cannot read the file: {exc}") from exc
+    try:
+        return yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        raise ScenarioError(str(path), "", f"malformed YAML: {exc}") from exc
+
+
+def list_scenarios() -> list[str]:
+    """Names of the scenarios in ``models/scenarios.yaml``."""
+    data = _read_yaml(scenarios_file())
+    return [k for k in data if not str(k).startswith("_")] if isinstance(data, dict) else []
+
+
+def scenario_from_dict(data: Any, source: str = "<dict>", name: str | None = None) -> Scenario:
+    """A Scenario from a plain mapping (checked like a file)."""
+    scenario = _build(Scenario, data, source, "")
+    if name is not None and not (isinstance(data, dict) and "name" in data):
+        scenario = dataclasses.replace(scenario, name=name)
+    return scenario
+
+
+def load_scenario(name_or_path: str | Path = "default", overrides: list[str] | None = None
+                  ) -> Scenario:
+    """Load a named scenario (``quick``) or a YAML file holding one, then apply overrides.
+
+    A file may hold a single scenario, or a mapping of named scenarios when given as
+    ``path.yaml:name``. Overrides are ``section.field=value`` strings, converted to the
+    field's type (``episode.days=3``, ``station.scene=loft``, ``random_seed=7``).
+    """
+    text = str(name_or_path)
+    file_part, child = text, ""
+    for ext in (".yaml:", ".yml:"):
+        if ext in text:
+            head, _, child = text.partition(ext)
+            file_part = head + ext[:-1]
+    if file_part.endswith((".yaml", ".yml")):
+        path = Path(file_part)
+        data = _read_yaml(path)
+        if child:
+            data = _named(data, child, str(path))
+        scenario = scenario_from_dict(data, str(path), name=child or path.stem)
+    else:
+        path = scenarios_file()
+        data = _named(_read_yaml(path), text, str(path))
+        scenario = scenario_from_dict(data, str(path), name=text)
+    return apply_overrides(scenario, overrides or [])
+
+
+def _named(data: Any, name: str, source: str) -> Any:
+    if not isinstance(data, dict):
+        raise ScenarioError(source, "", f"expected a mapping of named scenarios, got "
+                            f"{_describe(data)}")
+    if name not in data:
+        known = ", ".join(k for k in data if not str(k).startswith("_"))
+        raise ScenarioError(source, name, f"unknown scenario (available: {known})")
+    return data[name]
+
+
+def apply_overrides(scenario: Scenario, overrides: list[str]) -> Scenario:
+    """``scenario`` with ``section.field=value`` overrides applied, each type-checked."""
+    for item in overrides:
+        source = f"override '{item}'"
+        key, sep, raw = item.partition("=")
+        key = key.strip()
+        if not sep or not key:
+            raise ScenarioError(source, key, "expected the form section.field=value")
+        parts = key.split(".")
+        tp: Any = Scenario
+        for i, part in enumerate(parts):
+            hints = _hints(tp) if dataclasses.is_dataclass(tp) else {}
+            if part not in hints:
+                where = ".".join(parts[:i]) or "the scenario"
+                known = ", ".join(f.name for f in dataclasses.fields(tp)) if hints else ""
+                raise ScenarioError(source, key, f"'{part}' is not a field of {where}"
+                                    + (f" (expected one of: {known})" if known else ""))
+            tp = hints[part]
+        value = raw if tp is str else _parse_scalar(raw, source, key)
+        nested: Any = value
+        for part in reversed(parts):
+            nested = {part: nested}
+        scenario = _build(Scenario, nested, source, "", scenario)
+    return scenario
+
+
+def _parse_scalar(raw: str, source: str, key: str) -> Any:
+    try:
+        return yaml.safe_load(raw) if raw.strip() else None
+    except yaml.YAMLError as exc:
+        raise ScenarioError(source, key, f"malformed value: {exc}") from exc
+
+
+def scenario_to_dict(scenario: Scenario) -> dict[str, Any]:
+    """The scenario as plain data (for logs and run records)."""
+    return dataclasses.asdict(scenario)

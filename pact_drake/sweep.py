@@ -1,0 +1,152 @@
+"""Run many protocol episodes in parallel: local worker processes or a Ray cluster.
+
+Every episode is fully determined by its :class:`~pact_drake.protocol.EpisodeSpec`
+(its scenario, seed and overrides), so a sweep gives the same records whether
+it runs serially, in ``spawn`` worker processes, or on Ray. Each episode
+writes its own run directory ``<out>/<spec.run_name>``; an episode that
+fails is reported (its error and log) and the sweep goes on.
+
+Ray is optional (not a dependency): ``ray_address`` imports it lazily and
+raises a clear error if it is missing.
+"""
+
+from __future__ import annotations
+
+import multiprocessing as mp
+import os
+import time
+import traceback
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from pact_drake.protocol import EpisodeSpec
+
+
+@dataclass
+class EpisodeOutcome:
+    """One finished (or failed) episode of a sweep."""
+
+    spec: EpisodeSpec
+    run_dir: str
+    wall_time_s: float
+    steps: int = 0
+    summary: dict[str, Any] | None = None
+    error: str | None = None
+
+
+def _limit_threads() -> None:
+    """One BLAS / torch thread per worker (workers already run in parallel)."""
+    for var in ("OMP_NUM_THREADS", "MKL_NUM_THREADS", "OPENBLAS_NUM_THREADS"):
+        os.environ.setdefault(var, "1")
+    os.environ.setdefault("TOKENIZERS_PARALLELISM", "false")
+    os.environ.setdefault("HF_HUB_OFFLINE", "1")
+    os.environ.setdefault("TRANSFORMERS_OFFLINE", "1")
+    try:
+        import torch
+
+        torch.set_num_threads(1)
+    except ImportError:
+        pass
+
+
+def run_spec(spec_dict: dict[str, Any], out_dir: str, resume: bool = True) -> dict[str, Any]:
+    """Run one episode (a top-level function: picklable for spawn and Ray)."""
+    from pact_drake.episode import run_episode
+
+    spec = EpisodeSpec.from_dict(spec_dict)
+    run_dir = str(Path(out_dir) / spec.run_name)
+    t0 = time.perf_counter()
+    try:
+        result = run_episode(spec.load(), run_dir, progress=False, resume=resume)
+        return {"spec": spec_dict, "run_dir": run_dir, "wall_time_s": result.wall_time_s,
+                "steps": len(result.records), "summary": result.summary, "error": None}
+    except Exception as exc:
+        return {"spec": spec_dict, "run_dir": run_dir, "wall_time_s": time.perf_counter() - t0,
+                "steps": 0, "summary": None,
+                "error": f"{type(exc).__name__}: {exc}\n{traceback.format_exc()}"}
+
+
+def _worker_init() -> None:
+    _limit_threads()
+
+
+def _outcome(d: dict[str, Any]) -> EpisodeOutcome:
+    return EpisodeOutcome(spec=EpisodeSpec.from_dict(d["spec"]), run_dir=d["run_dir"],
+                          wall_time_s=d["wall_time_s"], steps=d["steps"], summary=d["summary"],
+                          error=d["error"])
+
+
+def _ray(address: str):
+    try:
+        import ray
+    except ImportError:
+        raise RuntimeError(
+            f"--ray-address {address} needs Ray, which is not installed; install it on every "
+            "node ('pip install \"ray[default]\"') or run locally with --workers N"
+        ) from None
+    return ray
+
+
+def run_specs(
+    specs: Sequence[EpisodeSpec],
+    out_dir: str | Path,
+    *,
+    workers: int = 1,
+    ray_address: str | None = None,
+    resume: bool = True,
+    progress: bool = True,
+) -> list[EpisodeOutcome]:
+    """Run every spec into ``out_dir``; outcomes in the order of ``specs``.
+
+    ``workers`` > 1 runs that many spawn processes; ``ray_address``
+    (``auto`` or ``host:port``) runs the episodes as Ray tasks instead (the
+    cluster's nodes need this package installed and ``out_dir`` on a shared
+    file system).
+    """
+    out = str(Path(out_dir))
+    Path(out).mkdir(parents=True, exist_ok=True)
+    dicts = [s.to_dict() for s in specs]
+    bar = None
+    if progress:
+        from tqdm import tqdm
+
+        bar = tqdm(total=len(dicts), unit="episode", desc="sweep")
+    results: dict[int, dict[str, Any]] = {}
+
+    def done(i: int, r: dict[str, Any]) -> None:
+        results[i] = r
+        if bar is not None:
+            bar.update(1)
+            if r["error"]:
+                bar.write(f"episode {r['run_dir']} failed: {r['error'].splitlines()[0]}")
+
+    try:
+        if ray_address is not None:
+            ray = _ray(ray_address)
+            ray.init(address=ray_address, ignore_reinit_error=True)
+            remote = ray.remote(num_cpus=1)(run_spec)
+            pending = {remote.remote(d, out, resume): i for i, d in enumerate(dicts)}
+            while pending:
+                ready, _ = ray.wait(list(pending), num_returns=1)
+                for ref in ready:
+                    done(pending.pop(ref), ray.get(ref))
+        elif workers <= 1:
+            for i, d in enumerate(dicts):
+                done(i, run_spec(d, out, resume))
+        else:
+            ctx = mp.get_context("spawn")
+            with ctx.Pool(processes=workers, initializer=_worker_init) as pool:
+                jobs = [pool.apply_async(run_spec, (d, out, resume)) for d in dicts]
+                remaining = dict(enumerate(jobs))
+                while remaining:
+                    for i, job in list(remaining.items()):
+                        if job.ready():
+                            done(i, job.get())
+                            del remaining[i]
+                    time.sleep(0.05)
+    finally:
+        if bar is not None:
+            bar.close()
+    return [_outcome(results[i]) for i in range(len(dicts))]

@@ -1,0 +1,109 @@
+"""Arm motion: OMPL plans torso + 7 arm joints in joint space, TOPP-RA times it.
+
+The base, head and fingers stay where the start configuration has them. The
+planner is any OMPL geometric planner named by ``config.arm_planner``
+(resolved by name from ``ompl.geometric``). A held object is part of every
+check (PlanningWorld.attach). Each problem is seeded from the scenario seed
+and the motion's name (see planners.ompl_util: OMPL's global seed generator
+is reset before each problem, so the result does not depend on what was
+planned before in the process). Failure raises PlanningTimeout naming the
+motion.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from planners.collision import PlanningWorld
+from planners.config import PlanningConfig
+from planners.fetch_model import FetchModel, load_fetch_model
+from planners.ompl_util import path_valid, plan_path, planner_class, problem_seed
+from planners.retime import RetimeResult, retime_path
+
+
+@dataclass
+class ArmPlan:
+    path: np.ndarray  # (n, 8): torso + arm
+    timed: RetimeResult
+    plan_time_s: float
+
+
+def joint_limits(
+    world: PlanningWorld, indices: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Position lower/upper and velocity limits (from the URDF) of Fetch joints."""
+    plant = world.plant
+    lo = plant.GetPositionLowerLimits()[world.fetch_slice][indices]
+    hi = plant.GetPositionUpperLimits()[world.fetch_slice][indices]
+    # Fetch velocities follow its positions (no quaternion joints).
+    vel = plant.GetVelocityUpperLimits()[world.fetch_slice][indices]
+    return lo, hi, vel
+
+
+class ArmPlanner:
+    def __init__(self, world: PlanningWorld, config: PlanningConfig, seed: int) -> None:
+        planner_class(config.arm_planner)  # fail early on a bad name
+        self.world = world
+        self.config = config
+        self.seed = seed
+        self.model: FetchModel = load_fetch_model()
+        self.lower, self.upper, self.vel = joint_limits(world, self.model.arm_torso)
+
+    def validity(self, q_fetch: np.ndarray):
+        posture = np.array(q_fetch, float)
+        idx = self.model.arm_torso
+
+        def valid(x: np.ndarray) -> bool:
+            q = posture.copy()
+            q[idx] = x
+            return self.world.is_free(q)
+
+        return valid
+
+    def plan(self, q_start: np.ndarray, q_goals: list[np.ndarray], name: str) -> ArmPlan:
+        """Arm path from ``q_start`` to one of ``q_goals`` (full Fetch q's)."""
+        started = time.perf_counter()
+        idx = self.model.arm_torso
+        valid = self.validity(q_start)
+        path = plan_path(
+            lower=self.lower,
+            upper=self.upper,
+            is_valid=valid,
+            start=np.asarray(q_start)[idx],
+            goals=[np.asarray(g)[idx] for g in q_goals],
+            planner=self.config.arm_planner,
+            time_limit_s=self.config.arm_time_limit_s,
+            edge_step=self.config.edge_step_rad,
+            seed=problem_seed(self.seed, name),
+            name=name,
+        )
+        timed = self.retime(path, valid, name)
+        return ArmPlan(path, timed, time.perf_counter() - started)
+
+    def straight(
+        self, q_start: np.ndarray, q_goal: np.ndarray, name: str, check: bool = True
+    ) -> ArmPlan:
+        """A straight joint-space motion (approach, lift, retreat)."""
+        started = time.perf_counter()
+        idx = self.model.arm_torso
+        valid = self.validity(q_start)
+        path = np.vstack([np.asarray(q_start)[idx], np.asarray(q_goal)[idx]])
+        if check and not path_valid(path, valid, self.config.edge_step_rad):
+            from planners.ompl_util import PlanningTimeout
+
+            raise PlanningTimeout(name, 0.0, "straight motion collides")
+        timed = self.retime(path, valid if check else None, name)
+        return ArmPlan(path, timed, time.perf_counter() - started)
+
+    def retime(self, path: np.ndarray, valid, name: str) -> RetimeResult:
+        return retime_path(
+            path,
+            vel_limits=self.vel,
+            acc_limits=self.vel * self.config.accel_scale,
+            is_valid=valid,
+            check_step_s=self.config.check_step_s,
+            name=name,
+        )

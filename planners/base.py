@@ -1,0 +1,95 @@
+"""Base navigation: OMPL plans (x, y, yaw) around furniture, walls and the person.
+
+The state space is RealVector(3) over the scene's floor plan and a yaw window
+around the start and goal (the base_theta joint is unbounded, so yaw needs no
+wrapping; the goal yaw is unwrapped to within pi of the start). The arm keeps
+a fixed posture (stowed, or the carry posture with the held object) and is
+part of every check. Paths are simplified by OMPL's PathSimplifier and timed
+by TOPP-RA within the base speed limits: each of x and y gets
+max_base_speed / sqrt(2), so the planar speed never exceeds max_base_speed.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from planners.collision import PlanningWorld
+from planners.config import PlanningConfig
+from planners.fetch_model import FetchModel, load_fetch_model
+from planners.ompl_util import plan_path, problem_seed
+from planners.retime import RetimeResult, retime_path
+
+
+@dataclass
+class BasePlan:
+    path: np.ndarray  # (n, 3) x, y, yaw
+    timed: RetimeResult
+    plan_time_s: float
+
+
+def unwrap_goal_yaw(start_yaw: float, goal_yaw: float) -> float:
+    return start_yaw + (goal_yaw - start_yaw + math.pi) % (2 * math.pi) - math.pi
+
+
+def base_limits(config: PlanningConfig) -> tuple[np.ndarray, np.ndarray]:
+    v = np.array([config.max_base_speed / math.sqrt(2)] * 2 + [config.max_base_yaw_rate])
+    return v, v * config.accel_scale
+
+
+class BasePlanner:
+    def __init__(self, world: PlanningWorld, config: PlanningConfig, seed: int) -> None:
+        self.world = world
+        self.config = config
+        self.seed = seed
+        self.model: FetchModel = load_fetch_model()
+
+    def _bounds(self, start: np.ndarray, goal: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        rooms = self.world.catalog.rooms
+        lo = [min(r.box_min[0] for r in rooms), min(r.box_min[1] for r in rooms)]
+        hi = [max(r.box_max[0] for r in rooms), max(r.box_max[1] for r in rooms)]
+        yaw_lo = min(start[2], goal[2]) - math.pi
+        yaw_hi = max(start[2], goal[2]) + math.pi
+        return np.array(lo + [yaw_lo]), np.array(hi + [yaw_hi])
+
+    def plan(self, q_fetch: np.ndarray, goal_base: np.ndarray, name: str) -> BasePlan:
+        """Move the base from ``q_fetch``'s base to ``goal_base``, posture held."""
+        started = time.perf_counter()
+        m = self.model
+        start = np.array(q_fetch[m.base], float)
+        goal = np.array(goal_base, float)
+        goal[2] = unwrap_goal_yaw(start[2], goal[2])
+        posture = np.array(q_fetch, float)
+
+        def valid(xyt: np.ndarray) -> bool:
+            q = posture.copy()
+            q[m.base] = xyt
+            return self.world.is_free(q)
+
+        lo, hi = self._bounds(start, goal)
+        path = plan_path(
+            lower=lo,
+            upper=hi,
+            is_valid=valid,
+            start=start,
+            goals=[goal],
+            planner=self.config.base_planner,
+            time_limit_s=self.config.base_time_limit_s,
+            edge_step=self.config.base_edge_step_m,
+            seed=problem_seed(self.seed, name),
+            name=name,
+        )
+        vel, acc = base_limits(self.config)
+        timed = retime_path(
+            path,
+            vel_limits=vel,
+            acc_limits=acc,
+            is_valid=valid,
+            check_step_s=self.config.check_step_s,
+            name=name,
+            densify_step=0.15,
+        )
+        return BasePlan(path, timed, time.perf_counter() - started)

@@ -1,0 +1,396 @@
+"""Collision checking for the Fetch in a household scene (Drake SceneGraph).
+
+``PlanningWorld`` owns a planning-only ``RobotDiagram`` built from the same
+URDFs and the same scene builder as the station: the Fetch, the humanoid (at
+the person's current configuration) and the scene (welded walls and
+furniture, free objects at their current poses). A
+``SceneGraphCollisionChecker`` checks the Fetch against everything else, with
+a configurable padding. An object the gripper holds is moved out of the
+world and re-added as a collision shape on the gripper link (it then moves
+with the gripper and is filtered against the hand's own links, which the
+URDF already filters against the gripper link).
+
+Configurations handed to ``is_free`` are the Fetch's own positions (the
+order of ``models/fetch/fetch.yaml``); the rest of the plant's positions come
+from the world's current state.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import time
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass
+
+import numpy as np
+from pydrake.geometry import (
+    Box,
+    CollisionFilterDeclaration,
+    Cylinder,
+    GeometrySet,
+    HalfSpace,
+    Role,
+    Shape,
+    Sphere,
+)
+from pydrake.math import RigidTransform
+from pydrake.multibody.plant import CoulombFriction, MultibodyPlant
+from pydrake.multibody.tree import ModelInstanceIndex, QuaternionFloatingJoint, SpatialInertia
+from pydrake.planning import RobotDiagramBuilder, SceneGraphCollisionChecker
+
+from models import model_path
+from pact_drake.world import ObjectKind, SceneCatalog
+from planners.config import PlanningConfig
+
+FETCH_INSTANCE = "fetch"
+HUMAN_INSTANCE = "humanoid"
+GRIPPER_BODY = "gripper_link"
+HAND_BODIES = (
+    "gripper_link",
+    "l_gripper_finger_link",
+    "r_gripper_finger_link",
+    "wrist_roll_link",
+    "wrist_flex_link",
+)
+GRASP_FRAME = "grasp_frame"
+_FAR_AWAY = RigidTransform([1000.0, 1000.0, -1000.0])
+
+# scene builder signature: add_scene(plant, catalog, kinds) -> handles
+SceneFn = Callable[[MultibodyPlant, SceneCatalog, dict[str, ObjectKind]], object]
+
+
+def object_shape(kind: ObjectKind) -> Shape:
+    """The Drake collision shape of an object kind (centre at the object frame)."""
+    sx, sy, sz = kind.size
+    if kind.shape == "box":
+        return Box(sx, sy, sz)
+    if kind.shape == "cylinder":
+        return Cylinder(sx / 2, sz)
+    if kind.shape == "sphere":
+        return Sphere(sx / 2)
+    raise ValueError(f"object kind '{kind.kind}' has unknown shape '{kind.shape}'")
+
+
+@dataclass
+class Held:
+    """The object in the gripper: id, kind and its pose in the grasp frame."""
+
+    object_id: str
+    kind: ObjectKind
+    X_GO: RigidTransform
+
+
+def default_scene_fn() -> SceneFn:
+    from pact_drake.scene_builder import add_scene
+
+    return add_scene
+
+
+def add_robot_and_person(plant: MultibodyPlant, *, with_human: bool) -> None:
+    """Parse the Fetch (and the humanoid) into ``plant`` the way the station does."""
+    from pydrake.multibody.parsing import Parser
+
+    parser = Parser(plant)
+    parser.SetAutoRenaming(True)
+    parser.AddModels(str(model_path("fetch", "fetch.urdf")))
+    if with_human:
+        parser.AddModels(str(model_path("human", "humanoid.urdf")))
+
+
+class _BoxFloorPlant:
+    """Proxy handed to the scene builder: a half space (the floor) is registered as a
+    thin box instead. Padded checks need signed distances, which Drake lacks for half
+    spaces against cylinders; everything else is passed to the real plant."""
+
+    def __init__(self, plant: MultibodyPlant, catalog: SceneCatalog) -> None:
+        self._plant = plant
+        rooms = catalog.rooms
+        lo = np.array([min(r.box_min[0] for r in rooms), min(r.box_min[1] for r in rooms)])
+        hi = np.array([max(r.box_max[0] for r in rooms), max(r.box_max[1] for r in rooms)])
+        self._size = hi - lo + 2.0
+        self._centre = (lo + hi) / 2
+
+    def RegisterCollisionGeometry(self, body, X_BG, shape, name, *args):  # noqa: N802
+        if isinstance(shape, HalfSpace):
+            X_BG = RigidTransform([self._centre[0], self._centre[1], -0.05])
+            shape = Box(self._size[0], self._size[1], 0.1)
+        return self._plant.RegisterCollisionGeometry(body, X_BG, shape, name, *args)
+
+    def __getattr__(self, name):
+        return getattr(self._plant, name)
+
+
+def _single_dof_joint_names(plant: MultibodyPlant, fetch: ModelInstanceIndex) -> list[str]:
+    joints = [plant.get_joint(j) for j in plant.GetJointIndices(fetch)]
+    return [j.name() for j in joints if j.num_positions() == 1]
+
+
+def _add_held_proxy(plant: MultibodyPlant, fetch: ModelInstanceIndex, kind: ObjectKind):
+    """A robot body with ``kind``'s shape on a floating joint from the gripper link."""
+    body = plant.AddRigidBody(
+        f"held_{kind.kind}", fetch, SpatialInertia.SolidSphereWithMass(0.1, 0.01)
+    )
+    plant.RegisterCollisionGeometry(
+        body, RigidTransform(), object_shape(kind), f"held_{kind.kind}", CoulombFriction()
+    )
+    gripper = plant.GetBodyByName(GRIPPER_BODY, fetch)
+    return plant.AddJoint(
+        QuaternionFloatingJoint(f"held_{kind.kind}_joint", gripper.body_frame(), body.body_frame())
+    )
+
+
+def _exclude_environment_pairs(
+    scene_graph, plant: MultibodyPlant, fetch: ModelInstanceIndex
+) -> None:
+    """Environment-environment pairs (objects resting on furniture) are never robot
+    collisions; filtering them in SceneGraph keeps padded distance queries cheap."""
+    inspector = scene_graph.model_inspector()
+    robot_frames = {plant.GetBodyFrameIdOrThrow(b) for b in plant.GetBodyIndices(fetch)}
+    env = [
+        g
+        for g in inspector.GetAllGeometryIds(Role.kProximity)
+        if inspector.GetFrameId(g) not in robot_frames
+    ]
+    scene_graph.collision_filter_manager().Apply(
+        CollisionFilterDeclaration().ExcludeWithin(GeometrySet(env))
+    )
+
+
+class PlanningWorld:
+    """A planning plant mirroring the station, with a collision checker.
+
+    Args:
+        catalog, kinds: the scene and the object catalog.
+        config: planning settings (padding, edge step).
+        with_human: include the humanoid.
+        scene_fn: the scene builder (default ``pact_drake.scene_builder.add_scene``).
+    """
+
+    def __init__(
+        self,
+        catalog: SceneCatalog,
+        kinds: dict[str, ObjectKind],
+        config: PlanningConfig,
+        *,
+        with_human: bool = True,
+        scene_fn: SceneFn | None = None,
+    ) -> None:
+        self.catalog = catalog
+        self.kinds = kinds
+        self.config = config
+        builder = RobotDiagramBuilder(time_step=0.0)
+        plant = builder.plant()
+        add_robot_and_person(plant, with_human=with_human)
+        (scene_fn or default_scene_fn())(_BoxFloorPlant(plant, catalog), catalog, kinds)
+        fetch = plant.GetModelInstanceByName(FETCH_INSTANCE)
+        self._fetch_joints = [
+            plant.GetJointByName(name, fetch) for name in _single_dof_joint_names(plant, fetch)
+        ]
+        used_kinds = sorted({o.kind for o in catalog.objects if o.kind in kinds})
+        self._proxies = {k: _add_held_proxy(plant, fetch, kinds[k]) for k in used_kinds}
+        plant.Finalize()
+        _exclude_environment_pairs(builder.scene_graph(), plant, fetch)
+        self.diagram = builder.Build()
+        self.plant: MultibodyPlant = self.diagram.plant()
+        self.fetch: ModelInstanceIndex = fetch
+        # Re-fetch joints from the built plant (the pre-Finalize handles go stale).
+        self._fetch_joints = [
+            self.plant.GetJointByName(j.name(), fetch) for j in self._fetch_joints
+        ]
+        self._proxies = {
+            k: self.plant.GetJointByName(j.name(), fetch) for k, j in self._proxies.items()
+        }
+        self.human: ModelInstanceIndex | None = (
+            self.plant.GetModelInstanceByName(HUMAN_INSTANCE)
+            if self.plant.HasModelInstanceNamed(HUMAN_INSTANCE)
+            else None
+        )
+        self.checker = SceneGraphCollisionChecker(
+            model=self.diagram,
+            robot_model_instances=[self.fetch],
+            edge_step_size=config.edge_step_rad,
+            env_collision_padding=config.padding_m,
+            self_collision_padding=0.0,
+        )
+        self.gripper_body = self.plant.GetBodyByName(GRIPPER_BODY, self.fetch)
+        self.grasp_frame = self.plant.GetFrameByName(GRASP_FRAME, self.fetch)
+        hand = [self.plant.GetBodyByName(n, self.fetch) for n in HAND_BODIES]
+        proxy_bodies = [self.plant.get_body(j.child_body().index()) for j in self._proxies.values()]
+        for proxy in proxy_bodies:
+            for other in hand + proxy_bodies:
+                if other.index() != proxy.index():
+                    self.checker.SetCollisionFilteredBetween(proxy, other, True)
+        self._context = self.diagram.CreateDefaultContext()
+        self._plant_context = self.plant.GetMyMutableContextFromRoot(self._context)
+        for joint in self._proxies.values():
+            joint.SetPose(self._plant_context, _FAR_AWAY)
+        self.q_full = self.plant.GetPositions(self._plant_context).copy()
+        self.fetch_slice = np.array([j.position_start() for j in self._fetch_joints], dtype=int)
+        self.held: Held | None = None
+        self._hidden: dict[str, RigidTransform] = {}
+        self.num_checks = 0
+        self.check_time_s = 0.0
+
+    # ---------------------------------------------------------------- state
+
+    def fetch_joint_names(self) -> list[str]:
+        """Names of the Fetch's single-dof joints in position order."""
+        return [j.name() for j in self._fetch_joints]
+
+    def object_body(self, object_id: str):
+        return self.plant.GetBodyByName(object_id)
+
+    def sync_from(self, plant: MultibodyPlant, plant_context) -> None:
+        """Copy every model instance's positions from a plant built the same way."""
+        for i in range(self.plant.num_model_instances()):
+            instance = ModelInstanceIndex(i)
+            name = self.plant.GetModelInstanceName(instance)
+            if not plant.HasModelInstanceNamed(name):
+                continue
+            if self.plant.num_positions(instance) == 0 or instance == self.fetch:
+                continue
+            other = plant.GetModelInstanceByName(name)
+            q = plant.GetPositions(plant_context, other)
+            self.plant.SetPositions(self._plant_context, instance, q)
+        self.q_full = self.plant.GetPositions(self._plant_context).copy()
+        if plant.HasModelInstanceNamed(FETCH_INSTANCE):
+            q_fetch = plant.GetPositions(
+                plant_context, plant.GetModelInstanceByName(FETCH_INSTANCE)
+            )
+            self.q_full[self.fetch_slice] = q_fetch
+        self._rehide()
+
+    def set_object_pose(self, object_id: str, X_WO: RigidTransform) -> None:
+        body = self.object_body(object_id)
+        self.plant.SetPositions(self._plant_context, self.q_full)
+        self.plant.SetFreeBodyPose(self._plant_context, body, X_WO)
+        self.q_full = self.plant.GetPositions(self._plant_context).copy()
+
+    def object_pose(self, object_id: str) -> RigidTransform:
+        if object_id in self._hidden:
+            return self._hidden[object_id]
+        self.plant.SetPositions(self._plant_context, self.q_full)
+        return self.plant.EvalBodyPoseInWorld(self._plant_context, self.object_body(object_id))
+
+    def _rehide(self) -> None:
+        for object_id in self._hidden:
+            self.set_object_pose(object_id, _FAR_AWAY)
+
+    @contextlib.contextmanager
+    def without_object(self, object_id: str) -> Iterator[None]:
+        """Temporarily remove an object from the world (approach and release)."""
+        X_WO = self.object_pose(object_id)
+        self._hidden[object_id] = X_WO
+        self.set_object_pose(object_id, _FAR_AWAY)
+        try:
+            yield
+        finally:
+            del self._hidden[object_id]
+            self.set_object_pose(object_id, X_WO)
+
+    def attach(self, object_id: str, X_GO: RigidTransform) -> None:
+        """The gripper holds ``object_id`` at ``X_GO``: it moves with the gripper.
+
+        The object's free body leaves the world; a proxy body of its kind (part of
+        the robot, on a floating joint from the gripper link, parked far away until
+        now) takes its place at ``X_GO``.
+        """
+        if self.held is not None:
+            raise RuntimeError(f"already holding '{self.held.object_id}'")
+        kind = self.kinds[self.catalog.object(object_id).kind]
+        X_GripperO = self.plant.CalcRelativeTransform(
+            self._plant_context, self.gripper_body.body_frame(), self.grasp_frame
+        ).multiply(X_GO)
+        self._hidden[object_id] = RigidTransform()
+        self.set_object_pose(object_id, _FAR_AWAY)
+        self._set_proxy(kind.kind, X_GripperO)
+        self.held = Held(object_id, kind, X_GO)
+
+    def _set_proxy(self, kind: str, X_GripperO: RigidTransform) -> None:
+        self.plant.SetPositions(self._plant_context, self.q_full)
+        self._proxies[kind].SetPose(self._plant_context, X_GripperO)
+        self.q_full = self.plant.GetPositions(self._plant_context).copy()
+
+    @contextlib.contextmanager
+    def holding(self, object_id: str, X_GO: RigidTransform) -> Iterator[None]:
+        """Temporarily attach an object (restored to its pose afterwards)."""
+        X_WO = self.object_pose(object_id)
+        self.attach(object_id, X_GO)
+        try:
+            yield
+        finally:
+            self.detach(X_WO)
+
+    @contextlib.contextmanager
+    def released(self, X_WO: RigidTransform) -> Iterator[None]:
+        """Temporarily put the held object down at ``X_WO`` (re-attached afterwards)."""
+        held = self.held
+        if held is None:
+            yield
+            return
+        self.detach(X_WO)
+        try:
+            yield
+        finally:
+            self.attach(held.object_id, held.X_GO)
+
+    def set_person_positions(self, q_person: np.ndarray) -> None:
+        """Put the humanoid at the person's current configuration."""
+        if self.human is None:
+            return
+        self.plant.SetPositions(self._plant_context, self.q_full)
+        self.plant.SetPositions(self._plant_context, self.human, np.asarray(q_person, float))
+        self.q_full = self.plant.GetPositions(self._plant_context).copy()
+
+    def detach(self, X_WO: RigidTransform) -> None:
+        """Release the held object at ``X_WO``."""
+        if self.held is None:
+            return
+        self._set_proxy(self.held.kind.kind, _FAR_AWAY)
+        self._hidden.pop(self.held.object_id, None)
+        self.set_object_pose(self.held.object_id, X_WO)
+        self.held = None
+
+    # ---------------------------------------------------------------- queries
+
+    def full_q(self, q_fetch: np.ndarray) -> np.ndarray:
+        q = self.q_full.copy()
+        q[self.fetch_slice] = q_fetch
+        return q
+
+    def is_free(self, q_fetch: np.ndarray) -> bool:
+        """True if the Fetch at ``q_fetch`` (holding what it holds) touches nothing."""
+        started = time.perf_counter()
+        ok = bool(self.checker.CheckConfigCollisionFree(self.full_q(q_fetch)))
+        self.check_time_s += time.perf_counter() - started
+        self.num_checks += 1
+        return ok
+
+    def colliding_pairs(self, q_fetch: np.ndarray, margin: float = 0.0) -> list[tuple[str, str]]:
+        """Names of body pairs closer than ``margin`` (for error messages and tests)."""
+        self.plant.SetPositions(self._plant_context, self.full_q(q_fetch))
+        query = self.plant.get_geometry_query_input_port().Eval(self._plant_context)
+        inspector = query.inspector()
+        out = []
+        for pair in query.ComputeSignedDistancePairwiseClosestPoints(max_distance=margin):
+            if pair.distance > margin:
+                continue
+            a = self.plant.GetBodyFromFrameId(inspector.GetFrameId(pair.id_A))
+            b = self.plant.GetBodyFromFrameId(inspector.GetFrameId(pair.id_B))
+            if a.model_instance() != self.fetch and b.model_instance() != self.fetch:
+                continue
+            out.append((a.name(), b.name()))
+        self.plant.SetPositions(self._plant_context, self.q_full)
+        return out
+
+    def X_WG(self, q_fetch: np.ndarray) -> RigidTransform:
+        """Grasp frame pose at ``q_fetch``."""
+        self.plant.SetPositions(self._plant_context, self.full_q(q_fetch))
+        X = self.plant.CalcRelativeTransform(
+            self._plant_context, self.plant.world_frame(), self.grasp_frame
+        )
+        self.plant.SetPositions(self._plant_context, self.q_full)
+        return X
+
+    def checks_per_second(self) -> float:
+        return self.num_checks / self.check_time_s if self.check_time_s > 0 else 0.0

@@ -1,0 +1,104 @@
+"""Inverse kinematics of the Fetch's grasp frame (Drake InverseKinematics).
+
+The IK plant holds the Fetch alone; collision avoidance is by rejection with
+the planning world's checker (the scene has hundreds of geometries and a
+collision-free solution is rarely the first local optimum anyway). The base,
+head and fingers are fixed; the torso and the seven arm joints are solved for,
+within their joint limits, staying close to a nominal posture.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+
+import numpy as np
+from pydrake.math import RigidTransform
+from pydrake.multibody.inverse_kinematics import InverseKinematics
+from pydrake.multibody.parsing import Parser
+from pydrake.multibody.plant import MultibodyPlant
+from pydrake.solvers import Solve
+
+from models import model_path
+from planners.collision import GRASP_FRAME
+from planners.fetch_model import FetchModel, load_fetch_model
+
+
+class FetchIK:
+    """Solves q for a grasp-frame pose at a fixed base pose."""
+
+    def __init__(
+        self,
+        *,
+        position_tolerance: float = 0.002,
+        angle_tolerance: float = 0.02,
+    ) -> None:
+        self.model: FetchModel = load_fetch_model()
+        self.plant = MultibodyPlant(0.0)
+        Parser(self.plant).AddModels(str(model_path("fetch", "fetch.urdf")))
+        self.plant.Finalize()
+        self.context = self.plant.CreateDefaultContext()
+        self.grasp_frame = self.plant.GetFrameByName(GRASP_FRAME)
+        self.position_tolerance = position_tolerance
+        self.angle_tolerance = angle_tolerance
+        self.num_solves = 0
+        self.solve_time_s = 0.0
+
+    def X_WG(self, q: np.ndarray) -> RigidTransform:
+        self.plant.SetPositions(self.context, q)
+        return self.plant.CalcRelativeTransform(
+            self.context, self.plant.world_frame(), self.grasp_frame
+        )
+
+    def solve(
+        self,
+        X_WG: RigidTransform,
+        q_fixed: np.ndarray,
+        seeds: list[np.ndarray],
+        *,
+        accept: Callable[[np.ndarray], bool] | None = None,
+        nominal: np.ndarray | None = None,
+    ) -> np.ndarray | None:
+        """A Fetch q placing the grasp frame at ``X_WG``, or None.
+
+        ``q_fixed`` supplies the base, head and fingers; each seed (a full q)
+        is tried in turn and the first solution that ``accept`` takes is
+        returned.
+        """
+        m = self.model
+        free = m.arm_torso
+        fixed = np.setdiff1d(np.arange(m.n), free)
+        nominal = m.ready if nominal is None else nominal
+        for seed in seeds:
+            started = time.perf_counter()
+            ik = InverseKinematics(self.plant, self.context, with_joint_limits=True)
+            q = ik.q()
+            prog = ik.get_mutable_prog()
+            prog.AddBoundingBoxConstraint(q_fixed[fixed], q_fixed[fixed], q[fixed])
+            p = X_WG.translation()
+            tol = self.position_tolerance
+            ik.AddPositionConstraint(
+                self.grasp_frame, np.zeros(3), self.plant.world_frame(), p - tol, p + tol
+            )
+            ik.AddOrientationConstraint(
+                self.plant.world_frame(),
+                X_WG.rotation(),
+                self.grasp_frame,
+                RigidTransform().rotation(),
+                self.angle_tolerance,
+            )
+            prog.AddQuadraticErrorCost(np.eye(len(free)) * 0.1, nominal[free], q[free])
+            guess = np.array(q_fixed, float)
+            guess[free] = np.clip(seed[free], m.lower[free], m.upper[free])
+            prog.SetInitialGuess(q, guess)
+            result = Solve(prog)
+            self.num_solves += 1
+            self.solve_time_s += time.perf_counter() - started
+            if not result.is_success():
+                continue
+            sol = np.array(result.GetSolution(q))
+            sol[fixed] = q_fixed[fixed]
+            sol = np.clip(sol, m.lower, m.upper)
+            if accept is None or accept(sol):
+                return sol
+        return None

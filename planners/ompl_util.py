@@ -1,0 +1,193 @@
+"""A thin, deterministic wrapper around OMPL's geometric planners.
+
+OMPL facts this module relies on (OMPL 2.0.1, nanobind bindings):
+
+* States are allocated with ``SpaceInformation.allocState`` and never freed
+  (``freeState`` segfaults from Python); values are set by explicit slices.
+* ``ompl.util.RNG.setSeed`` must be called before any sampling. OMPL hands
+  every new RNG (planner, sampler, simplifier) the next seed of one global
+  seed generator; calling ``setSeed`` again *resets* that generator (OMPL logs
+  "Random number generation already started"; we silence it). We therefore
+  seed once per planning problem, from the scenario seed and the problem's
+  key, so a plan depends only on (seed, problem), not on what the process
+  planned before. ``tests/test_planners_ompl.py`` pins this down.
+* ``solve`` holds the GIL; validity checks are Python callbacks.
+"""
+
+from __future__ import annotations
+
+import atexit
+import hashlib
+import os
+import sys
+from collections.abc import Callable, Sequence
+
+import numpy as np
+import ompl.base as ob
+import ompl.geometric as og
+import ompl.util as ou
+
+ou.setLogLevel(ou.LOG_WARN)
+
+PLANNER_NAMES: tuple[str, ...] = tuple(
+    name
+    for name in dir(og)
+    if name[:1].isupper()
+    and isinstance(getattr(og, name), type)
+    and issubclass(getattr(og, name), ob.Planner)
+)
+
+
+class PlanningTimeout(RuntimeError):
+    """OMPL found no path within its time limit; ``goal`` names the motion."""
+
+    def __init__(self, goal: str, time_limit_s: float, detail: str = "") -> None:
+        self.goal = goal
+        self.time_limit_s = time_limit_s
+        msg = f"no path to '{goal}' within {time_limit_s:.2f} s"
+        super().__init__(msg + (f" ({detail})" if detail else ""))
+
+
+class InvalidEndpoint(RuntimeError):
+    """The start or goal of a motion is in collision or out of bounds."""
+
+    def __init__(self, goal: str, which: str) -> None:
+        self.goal = goal
+        self.which = which
+        super().__init__(f"{which} configuration of motion '{goal}' is invalid (collision)")
+
+
+def planner_class(name: str) -> type:
+    """Resolve an OMPL geometric planner by name (``RRTConnect``, ``PRM``, ...)."""
+    cls = getattr(og, name, None)
+    if name not in PLANNER_NAMES or cls is None:
+        raise ValueError(
+            f"unknown OMPL planner '{name}'; valid geometric planners include: "
+            + ", ".join(PLANNER_NAMES)
+        )
+    return cls
+
+
+def problem_seed(seed: int, key: str) -> int:
+    """A positive 31-bit seed derived from the scenario seed and a problem key."""
+    digest = hashlib.sha256(f"{int(seed)}|{key}".encode()).digest()
+    return int.from_bytes(digest[:4], "little") % (2**31 - 2) + 1
+
+
+def seed_ompl(seed: int) -> None:
+    """(Re)seed OMPL's global seed generator before a planning problem."""
+    level = ou.getLogLevel()
+    ou.setLogLevel(ou.LOG_NONE)
+    ou.RNG.setSeed(int(seed))
+    ou.setLogLevel(level)
+
+
+def plan_path(
+    *,
+    lower: np.ndarray,
+    upper: np.ndarray,
+    is_valid: Callable[[np.ndarray], bool],
+    start: np.ndarray,
+    goals: Sequence[np.ndarray],
+    planner: str,
+    time_limit_s: float,
+    edge_step: float,
+    seed: int,
+    name: str,
+    simplify: bool = True,
+) -> np.ndarray:
+    """Plan a collision-free joint-space path from ``start`` to any of ``goals``.
+
+    The space is the box [lower, upper]; edges are checked every ``edge_step``
+    (in the space's units). Returns the (simplified) path as an (n, dim) array
+    whose first row is ``start`` and whose last row is one of ``goals``.
+    Raises InvalidEndpoint or PlanningTimeout.
+    """
+    lower = np.asarray(lower, float)
+    upper = np.asarray(upper, float)
+    dim = lower.size
+    start = np.clip(np.asarray(start, float), lower, upper)
+    if not is_valid(start):
+        raise InvalidEndpoint(name, "start")
+    goals = [np.clip(np.asarray(g, float), lower, upper) for g in goals]
+    goals = [g for g in goals if is_valid(g)]
+    if not goals:
+        raise InvalidEndpoint(name, "goal")
+    for g in goals:
+        if _edge_valid(start, g, is_valid, edge_step):
+            return np.vstack([start, g])
+
+    seed_ompl(seed)
+    space = ob.RealVectorStateSpace(dim)
+    bounds = ob.RealVectorBounds(dim)
+    for i in range(dim):
+        bounds.setLow(i, float(lower[i]))
+        bounds.setHigh(i, float(max(upper[i], lower[i] + 1e-9)))
+    space.setBounds(bounds)
+    si = ob.SpaceInformation(space)
+    buffer = np.empty(dim)
+
+    def valid(state) -> bool:
+        for i in range(dim):
+            buffer[i] = state[i]
+        return bool(is_valid(buffer))
+
+    si.setStateValidityChecker(valid)
+    si.setup()
+    extent = si.getMaximumExtent()
+    si.setStateValidityCheckingResolution(min(0.5, edge_step / max(extent, 1e-9)))
+    si.setup()
+
+    s0 = si.allocState()
+    s0[0:dim] = start.tolist()
+    goal = ob.GoalStates(si)
+    for g in goals:
+        gs = si.allocState()
+        gs[0:dim] = g.tolist()
+        goal.addState(gs)
+    pdef = ob.ProblemDefinition(si)
+    pdef.addStartState(s0)
+    pdef.setGoal(goal)
+    algo = planner_class(planner)(si)
+    algo.setProblemDefinition(pdef)
+    algo.setup()
+    status = algo.solve(float(time_limit_s))
+    if str(status) != "Exact solution":
+        raise PlanningTimeout(name, time_limit_s, str(status))
+    path = pdef.getSolutionPath()
+    if simplify:
+        simplifier = og.PathSimplifier(si)
+        simplifier.simplifyMax(path)
+    out = np.array([[path.getState(k)[i] for i in range(dim)] for k in range(path.getStateCount())])
+    out[0] = start
+    # Snap the last row exactly onto the goal it reached.
+    nearest = min(goals, key=lambda g: float(np.linalg.norm(g - out[-1])))
+    out[-1] = nearest
+    return out
+
+
+def _edge_valid(
+    a: np.ndarray, b: np.ndarray, is_valid: Callable[[np.ndarray], bool], step: float
+) -> bool:
+    n = max(1, int(np.ceil(np.max(np.abs(b - a)) / step)))
+    return all(is_valid(a + (b - a) * (k / n)) for k in range(1, n + 1))
+
+
+def path_valid(path: np.ndarray, is_valid: Callable[[np.ndarray], bool], step: float) -> bool:
+    """True if every vertex and every edge (checked every ``step``) is valid."""
+    if not is_valid(path[0]):
+        return False
+    return all(_edge_valid(path[k], path[k + 1], is_valid, step) for k in range(len(path) - 1))
+
+
+def _silence_nanobind_leak_report() -> None:
+    """nanobind reports OMPL's binding 'leaks' at interpreter exit: harmless noise."""
+    try:
+        sys.stderr.flush()
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, 2)
+    except OSError:
+        pass
+
+
+atexit.register(_silence_nanobind_leak_report)

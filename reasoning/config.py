@@ -1,0 +1,129 @@
+"""The robot's one config dataclass: heads, history, filtering, ask costs.
+
+Every number the robot's mind uses lives here, documented, so a YAML variant
+or a command-line override can set it (``RobotConfig(**overrides)``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass, fields, replace
+from typing import Any
+
+
+@dataclass(frozen=True)
+class RobotConfig:
+    """Configuration of the robot's reasoning (heads, history, policies)."""
+
+    # --- candidate generation -------------------------------------------
+    n_intent_candidates: int = 5
+    """N_I: intents proposed per step (the top of the vocabulary by prior)."""
+    n_task_candidates: int = 8
+    """N_T: task candidates proposed per step (over all final intents)."""
+    type1_remaining_tasks: int = 2
+    """Public protocol fact: a Type 1 need has 3 tasks, the first is observed."""
+    type2_remaining_tasks: int = 4
+    """Public protocol fact: a Type 2 need has 5 activities, the first is observed."""
+
+    # --- filtering (kept set) -------------------------------------------
+    intent_keep_threshold: float = 0.5
+    """An intent candidate is kept if its score is at least this (top-1 always kept)."""
+    task_keep_threshold: float = 0.4
+    """A task candidate is kept if its score is at least this (top-1 always kept)."""
+    max_kept_intents: int = 3
+    """At most this many intents survive the filter (the task head grounds each)."""
+    max_kept_tasks: int = 6
+    """At most this many tasks survive the filter."""
+
+    # --- prior scores (before and beside the learned model) ---------------
+    intent_prior_temperature: float = 0.05
+    """Softmax temperature over the vocabulary's prior logits (cosine units)."""
+    task_prior_temperature: float = 0.05
+    """Softmax temperature over the grounded task candidates' prior logits."""
+    history_weight: float = 0.6
+    """Weight of the retrieved-history vote in the intent prior logit."""
+    persona_weight: float = 0.3
+    """Weight of the persona (whole-history intent frequency) in the intent prior logit."""
+    prior_pseudo_count: float = 60.0
+    """Learned-model weight w = n / (n + prior_pseudo_count), n = training examples."""
+    max_learned_weight: float = 0.85
+    """Upper bound on w: the prior never vanishes entirely."""
+
+    # --- history ----------------------------------------------------------
+    history_top_k: int = 8
+    """Retrieved records per step."""
+    history_decay: float = 0.95
+    """Retrieval score = cosine x history_decay ** (awake hours back)."""
+    hours_per_day: int = 12
+    """Awake hours per day (9 am .. 8 pm) used to count hours back across days."""
+
+    # --- learned heads ------------------------------------------------------
+    intent_hidden: int = 32
+    """Hidden units of the intent head's scoring MLP."""
+    task_hidden: int = 32
+    """Hidden units of the task head's scoring MLP."""
+    lr: float = 3e-3
+    """AdamW learning rate of the nightly head training."""
+    weight_decay: float = 0.01
+    """AdamW weight decay."""
+    epochs: int = 60
+    """Most epochs per nightly retrain (on all data since day 0)."""
+    min_epochs: int = 15
+    """Fewest epochs per nightly retrain."""
+    train_row_passes: int = 30000
+    """Compute cap: epochs = clamp(train_row_passes / rows, min_epochs, epochs)."""
+    batch_size: int = 64
+    """Minibatch size of the nightly retrain (shuffled by a seeded generator)."""
+    dropout: float = 0.1
+    """Dropout in the scoring MLPs during training."""
+    min_training_examples: int = 8
+    """A head trains only once it has at least this many labelled candidates."""
+
+    # --- pi_act and grounding ----------------------------------------------
+    handover_excluded_kinds: tuple[str, ...] = ("sink", "bed", "shelf", "wardrobe_top",
+                                                "display_case")
+    """Receptacle kinds never used to hand an object to the person (Type 2)."""
+    unreachable_receptacle_kinds: tuple[str, ...] = ("wardrobe_top", "display_case")
+    """Kinds outside the Fetch arm's workspace: never proposed as task targets."""
+    template_weight: float = 1.0
+    """Weight of the template-slot match with the observed first task in the intent prior."""
+
+    # --- ask costs (shared with the ask policies) ---------------------------
+    c_ask: float = 0.3
+    """Cost of one clarification question (ASK-RL reward, ASK-L2D loss)."""
+    c_err: float = 1.0
+    """Cost of acting wrongly without asking (ASK-L2D; threshold c_ask / c_err)."""
+    conformal_coverage: float = 0.9
+    """ASK-Conformal: target coverage 1 - epsilon of the prediction set."""
+    policy_hidden: int = 64
+    """Hidden units of the learned ask policies' networks."""
+    policy_lr: float = 3e-3
+    """Learning rate of the learned ask policies."""
+    policy_epochs: int = 100
+    """Epochs of the learned ask policies' nightly update."""
+
+    def __post_init__(self) -> None:
+        for f in fields(self):
+            value = getattr(self, f.name)
+            if isinstance(value, (int, float)) and not isinstance(value, bool):
+                if value != value:  # NaN
+                    raise ValueError(f"RobotConfig.{f.name} is NaN")
+                if value < 0:
+                    raise ValueError(f"RobotConfig.{f.name} must be >= 0, got {value}")
+        if self.n_intent_candidates < 1 or self.n_task_candidates < 1:
+            raise ValueError("RobotConfig: n_intent_candidates and n_task_candidates must be >= 1")
+        if not 0.0 < self.history_decay <= 1.0:
+            raise ValueError(
+                f"RobotConfig.history_decay must be in (0, 1], got {self.history_decay}")
+        if self.c_err <= 0:
+            raise ValueError(f"RobotConfig.c_err must be > 0, got {self.c_err}")
+
+    def to_dict(self) -> dict[str, Any]:
+        return asdict(self)
+
+    def with_overrides(self, **overrides: Any) -> RobotConfig:
+        """A copy with fields replaced; unknown names raise a clear error."""
+        names = {f.name for f in fields(self)}
+        unknown = sorted(set(overrides) - names)
+        if unknown:
+            raise ValueError(f"RobotConfig has no field(s) {unknown}; valid: {sorted(names)}")
+        return replace(self, **overrides)

@@ -1,0 +1,201 @@
+"""The learned part of a head: a small MLP that scores (context, candidate) rows.
+
+Rows are built by :mod:`reasoning.candidates` from MiniLM embeddings and
+structured features. The model starts untrained; each night it is retrained
+from scratch on all labelled rows since day 0 (as COOPERA retrains its
+adapter), with positives up-weighted to balance the classes. Its probability
+is mixed with the candidate prior: score = (1 - w) prior + w P(yes), with
+w = n / (n + pseudo_count) so the prior dominates while data is scarce.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+import numpy as np
+import torch
+from torch import nn
+
+
+class ScoringMLP(nn.Module):
+    """features (n, d) -> logit (n,)."""
+
+    def __init__(self, input_dim: int, hidden: int, dropout: float) -> None:
+        super().__init__()
+        self.net = nn.Sequential(
+            nn.Linear(input_dim, hidden), nn.ReLU(), nn.Dropout(dropout), nn.Linear(hidden, 1)
+        )
+
+    def forward(self, x: torch.Tensor) -> torch.Tensor:
+        return self.net(x).squeeze(-1)
+
+
+def check_finite(features: np.ndarray, what: str) -> None:
+    """NaN or inf features are an error at their source, never a silent score."""
+    if not np.all(np.isfinite(features)):
+        rows, cols = np.nonzero(~np.isfinite(features))
+        raise ValueError(f"{what}: non-finite feature at row {int(rows[0])}, column {int(cols[0])}")
+
+
+@dataclass(frozen=True)
+class HeadHyper:
+    hidden: int
+    lr: float
+    weight_decay: float
+    epochs: int
+    dropout: float
+    pseudo_count: float
+    max_learned_weight: float
+    min_examples: int
+    batch_size: int = 64
+    row_passes: int = 30000  # epochs = clamp(row_passes / n, min_epochs, epochs)
+    min_epochs: int = 15
+
+
+class LearnedScorer:
+    """An MLP plus its growing buffer of labelled rows."""
+
+    def __init__(self, name: str, input_dim: int, hyper: HeadHyper, seed: int) -> None:
+        self.name = name
+        self.input_dim = input_dim
+        self.hyper = hyper
+        self.seed = seed
+        self.rows: list[np.ndarray] = []
+        self.labels: list[float] = []
+        self.trained_on = 0  # rows the current weights were fitted on
+        self.model = self._fresh_model(0)
+
+    def _fresh_model(self, round_index: int) -> ScoringMLP:
+        with torch.random.fork_rng(devices=[]):
+            torch.manual_seed(self.seed * 1000 + round_index)
+            return ScoringMLP(self.input_dim, self.hyper.hidden, self.hyper.dropout)
+
+    @property
+    def learned_weight(self) -> float:
+        n = self.trained_on
+        if n == 0:
+            return 0.0
+        return min(self.hyper.max_learned_weight, n / (n + self.hyper.pseudo_count))
+
+    def add(self, rows: np.ndarray, labels: np.ndarray) -> None:
+        rows = np.asarray(rows, dtype=np.float32)
+        labels = np.asarray(labels, dtype=np.float32)
+        if rows.ndim != 2 or rows.shape[1] != self.input_dim:
+            raise ValueError(f"{self.name}: rows must be (n, {self.input_dim}), got {rows.shape}")
+        if labels.shape != (rows.shape[0],):
+            raise ValueError(f"{self.name}: {labels.shape[0] if labels.ndim else 0} labels for "
+                             f"{rows.shape[0]} rows")
+        check_finite(rows, f"{self.name} training rows")
+        self.rows.extend(rows)
+        self.labels.extend(float(v) for v in labels)
+
+    def probabilities(self, rows: np.ndarray) -> np.ndarray:
+        """P(yes) per row (0.5 everywhere before any training)."""
+        check_finite(rows, f"{self.name} features")
+        if self.trained_on == 0:
+            return np.full(rows.shape[0], 0.5)
+        self.model.eval()
+        with torch.no_grad():
+            logits = self.model(torch.from_numpy(np.ascontiguousarray(rows, dtype=np.float32)))
+        return torch.sigmoid(logits).double().numpy()
+
+    def mix(self, prior: np.ndarray, rows: np.ndarray) -> np.ndarray:
+        w = self.learned_weight
+        if w == 0.0:
+            return prior.astype(np.float64)
+        return (1.0 - w) * prior + w * self.probabilities(rows)
+
+    def train(self, round_index: int) -> dict[str, float]:
+        """Retrain from scratch on every row so far; returns loss and size."""
+        t0 = time.perf_counter()
+        n = len(self.rows)
+        stats = {f"{self.name}/examples": float(n),
+                 f"{self.name}/positives": float(sum(self.labels))}
+        if n < self.hyper.min_examples or len(set(self.labels)) < 2:
+            stats[f"{self.name}/trained"] = 0.0
+            stats[f"{self.name}/seconds"] = time.perf_counter() - t0
+            return stats
+        x = torch.from_numpy(np.stack(self.rows).astype(np.float32))
+        y = torch.tensor(self.labels, dtype=torch.float32)
+        n_pos = float(y.sum())
+        pos_weight = torch.tensor((n - n_pos) / max(n_pos, 1.0))
+        epochs = int(min(self.hyper.epochs, max(self.hyper.min_epochs,
+                                                self.hyper.row_passes // n)))
+        threads = torch.get_num_threads()
+        torch.set_num_threads(1)  # tiny model: one thread is fastest and deterministic
+        try:
+            with torch.random.fork_rng(devices=[]):
+                torch.manual_seed(self.seed * 1000 + round_index + 1)
+                model = ScoringMLP(self.input_dim, self.hyper.hidden, self.hyper.dropout)
+                optim = torch.optim.AdamW(model.parameters(), lr=self.hyper.lr,
+                                          weight_decay=self.hyper.weight_decay)
+                loss_fn = nn.BCEWithLogitsLoss(pos_weight=pos_weight)
+                shuffle = torch.Generator().manual_seed(self.seed * 7919 + round_index)
+                model.train()
+                first = last = float("nan")
+                for epoch in range(epochs):
+                    order = torch.randperm(n, generator=shuffle)
+                    total = 0.0
+                    for start in range(0, n, self.hyper.batch_size):
+                        idx = order[start:start + self.hyper.batch_size]
+                        optim.zero_grad()
+                        loss = loss_fn(model(x[idx]), y[idx])
+                        loss.backward()
+                        optim.step()
+                        total += float(loss.detach()) * len(idx)
+                    if epoch == 0:
+                        first = total / n
+                    last = total / n
+        finally:
+            torch.set_num_threads(threads)
+        model.eval()
+        with torch.no_grad():
+            acc = float(((model(x) > 0).float() == y).float().mean())
+        self.model = model
+        self.trained_on = n
+        stats.update({
+            f"{self.name}/trained": 1.0,
+            f"{self.name}/loss_first": first,
+            f"{self.name}/loss": last,
+            f"{self.name}/train_accuracy": acc,
+            f"{self.name}/learned_weight": self.learned_weight,
+            f"{self.name}/epochs": float(epochs),
+            f"{self.name}/seconds": time.perf_counter() - t0,
+        })
+        return stats
+
+    # --- checkpointing ----------------------------------------------------------
+    def state_dict(self) -> dict:
+        rows = np.stack(self.rows).astype(np.float32) if self.rows else \
+            np.zeros((0, self.input_dim), dtype=np.float32)
+        return {
+            "input_dim": self.input_dim,
+            "hidden": self.hyper.hidden,
+            "model": self.model.state_dict(),
+            "rows": torch.from_numpy(rows),
+            "labels": torch.tensor(self.labels, dtype=torch.float32),
+            "trained_on": self.trained_on,
+        }
+
+    def load_state_dict(self, state: dict) -> None:
+        from .checkpoint import CheckpointError
+
+        for key in ("input_dim", "hidden", "model", "rows", "labels", "trained_on"):
+            if key not in state:
+                raise CheckpointError(f"{self.name}: checkpoint lacks '{key}'")
+        if int(state["input_dim"]) != self.input_dim or int(state["hidden"]) != self.hyper.hidden:
+            raise CheckpointError(
+                f"{self.name}: checkpoint has input_dim={state['input_dim']}, "
+                f"hidden={state['hidden']}; this model has input_dim={self.input_dim}, "
+                f"hidden={self.hyper.hidden}")
+        model = ScoringMLP(self.input_dim, self.hyper.hidden, self.hyper.dropout)
+        try:
+            model.load_state_dict(state["model"])
+        except RuntimeError as err:
+            raise CheckpointError(f"{self.name}: weights do not match the model: {err}") from err
+        self.model = model
+        rows = state["rows"].numpy()
+        self.rows = list(rows)
+        self.labels = [float(v) for v in state["labels"].tolist()]
+        self.trained_on = int(state["trained_on"])

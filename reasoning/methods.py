@@ -1,0 +1,176 @@
+"""The method registry: name -> how to build a Robot for it.
+
+Ask methods share PACT's pipeline (threshold-filtered heads) and differ in
+their ask policy (one instance per stage). Baselines never ask and differ in
+how kept sets are formed or which inputs they use. Prompting methods (helper
+E's, over an LLM backend) are added with :func:`register`.
+
+``oracle`` is the episode's privileged callable returning the step's true
+Need; only "Oracle" and "Oracle-Ask" receive it. Passing it to any other
+method raises, so ground truth cannot leak by accident.
+"""
+
+from __future__ import annotations
+
+import importlib
+from collections.abc import Callable
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from pact_drake.world import Stage
+
+from .ask_policy import AskPolicy
+from .baselines import AcceptAllSelection, OracleSelection, TopOnlySelection
+from .config import RobotConfig
+from .robot import Robot, Selection
+from .vocabulary import IntentVocabulary
+
+Factory = Callable[..., Robot]
+
+
+@dataclass(frozen=True)
+class MethodSpec:
+    """One method: ``factory(config, seed, *, oracle=None, backend=None, **robot_kwargs)``."""
+
+    name: str
+    kind: str  # "ask" | "baseline" | "prompting"
+    description: str
+    factory: Factory
+    needs_oracle: bool = False
+    needs_backend: bool = False
+
+
+METHODS: dict[str, MethodSpec] = {}
+
+
+def register(spec: MethodSpec, *, replace: bool = False) -> MethodSpec:
+    """Add a method; re-registering a name needs ``replace=True``."""
+    if spec.kind not in ("ask", "baseline", "prompting"):
+        raise ValueError(f"method '{spec.name}': kind must be ask, baseline or prompting, "
+                         f"got '{spec.kind}'")
+    if spec.name in METHODS and not replace:
+        raise ValueError(f"method '{spec.name}' is already registered")
+    METHODS[spec.name] = spec
+    return spec
+
+
+def list_methods(kind: str | None = None) -> list[str]:
+    return [name for name, spec in METHODS.items() if kind is None or spec.kind == kind]
+
+
+def get_method(name: str) -> MethodSpec:
+    if name not in METHODS:
+        raise ValueError(f"unknown method '{name}'; valid methods: {', '.join(METHODS)}")
+    return METHODS[name]
+
+
+def make_robot(name: str, config: RobotConfig, seed: int, *, oracle: Callable | None = None,
+               backend: Any = None, **robot_kwargs: Any) -> Robot:
+    """Build the Robot of method ``name``; unknown names raise ValueError listing valid ones."""
+    spec = get_method(name)
+    if oracle is not None and not spec.needs_oracle:
+        raise ValueError(f"method '{name}' must not receive the oracle (ground truth)")
+    if spec.needs_oracle and oracle is None:
+        raise ValueError(f"method '{name}' needs the episode's oracle() callable")
+    if spec.needs_backend and backend is None:
+        raise ValueError(f"method '{name}' needs an LLM backend")
+    return spec.factory(config, seed, oracle=oracle, backend=backend, **robot_kwargs)
+
+
+# ---------------------------------------------------------------------------
+# policies from reasoning.policies (imported when a method is built)
+# ---------------------------------------------------------------------------
+
+_POLICIES = {
+    "no_ask": ("reasoning.policies.no_ask", "NoAskPolicy"),
+    "ask_rl": ("reasoning.policies.ask_rl", "AskRLPolicy"),
+    "ask_sft": ("reasoning.policies.ask_sft", "AskSFTPolicy"),
+    "ask_l2d": ("reasoning.policies.ask_l2d", "AskL2DPolicy"),
+    "conformal": ("reasoning.policies.conformal", "AskConformalPolicy"),
+    "oracle_ask": ("reasoning.policies.oracle_ask", "OracleAskPolicy"),
+}
+
+
+def policy_class(key: str) -> type:
+    module_name, class_name = _POLICIES[key]
+    try:
+        module = importlib.import_module(module_name)
+    except ImportError as err:
+        raise ImportError(f"ask policy module {module_name} is not available: {err}") from err
+    return getattr(module, class_name)
+
+
+def _policies(key: str, config: RobotConfig, seed: int, **kwargs: Any
+              ) -> tuple[AskPolicy, AskPolicy]:
+    cls = policy_class(key)
+    return (cls(Stage.INTENT, seed, config, **kwargs), cls(Stage.TASK, seed, config, **kwargs))
+
+
+def _robot(config: RobotConfig, seed: int, policies: tuple[AskPolicy, AskPolicy], method: str,
+           *, selection: Selection | None = None, use_history: bool = True,
+           use_intent_stage: bool = True, use_persona: bool = True,
+           vocabulary: IntentVocabulary | None = None, history_path: Path | None = None
+           ) -> Robot:
+    return Robot(config, policies[0], policies[1], seed, use_history=use_history,
+                 use_intent_stage=use_intent_stage, use_persona=use_persona,
+                 selection=selection, vocabulary=vocabulary, history_path=history_path,
+                 method=method)
+
+
+def _ask_method(name: str, key: str, description: str) -> MethodSpec:
+    def factory(config: RobotConfig, seed: int, *, oracle: Callable | None = None,
+                backend: Any = None, **kw: Any) -> Robot:
+        return _robot(config, seed, _policies(key, config, seed), name, **kw)
+
+    return MethodSpec(name, "ask", description, factory)
+
+
+def _baseline(name: str, description: str, *, selection: Callable[..., Selection] | None = None,
+              needs_oracle: bool = False, **switches: bool) -> MethodSpec:
+    def factory(config: RobotConfig, seed: int, *, oracle: Callable | None = None,
+                backend: Any = None, **kw: Any) -> Robot:
+        sel = None
+        if selection is not None:
+            sel = selection(oracle) if needs_oracle else selection()
+        return _robot(config, seed, _policies("no_ask", config, seed), name, selection=sel,
+                      **switches, **kw)
+
+    return MethodSpec(name, "baseline", description, factory, needs_oracle=needs_oracle)
+
+
+def _oracle_ask_factory(config: RobotConfig, seed: int, *, oracle: Callable | None = None,
+                        backend: Any = None, **kw: Any) -> Robot:
+    return _robot(config, seed, _policies("oracle_ask", config, seed, oracle=oracle),
+                  "Oracle-Ask", **kw)
+
+
+def _register_builtins() -> None:
+    register(_ask_method("No-Ask", "no_ask", "PACT pipeline that never asks."))
+    register(_ask_method("ASK-RL", "ask_rl",
+                         "PPO actor-critic ask policy per stage, end-of-day updates (PACT)."))
+    register(_ask_method("ASK-SFT", "ask_sft",
+                         "Supervised ask classifier per stage on the judge's ask labels."))
+    register(_ask_method("ASK-L2D", "ask_l2d",
+                         "Learning-to-defer ask classifier; asks if P(ask) > c_ask / c_err."))
+    register(_ask_method("ASK-Conformal", "conformal",
+                         "KnowNo-style conformal prediction set; asks if it is not a singleton."))
+    register(MethodSpec("Oracle-Ask", "ask",
+                        "Asks exactly when asking is needed (privileged oracle; upper bound).",
+                        _oracle_ask_factory, needs_oracle=True))
+    register(_baseline("Direct-Finetuning",
+                       "Learned intent and task predictors, no asking, top candidates only.",
+                       selection=TopOnlySelection))
+    register(_baseline("Random", "Accepts every proposed candidate; no learning, no asking.",
+                       selection=AcceptAllSelection))
+    register(_baseline("Oracle", "The true need (privileged oracle): upper bound, no asking.",
+                       selection=OracleSelection, needs_oracle=True))
+    register(_baseline("Intention-Agnostic",
+                       "No intent stage: tasks proposed directly from the observation.",
+                       use_intent_stage=False))
+    register(_baseline("Human-Context-Agnostic",
+                       "No history retrieval and no persona: only the observation and time.",
+                       use_history=False, use_persona=False))
+
+
+_register_builtins()

@@ -1,0 +1,458 @@
+"""The robot's mind: PACT's Algorithm 1 (proactive ask-or-act), learning, checkpoints.
+
+``Robot.act`` runs one step: x_t from the observation, the scene catalog and
+the robot's own history; Head_intent -> pi_ask^intent (budget enforced here)
+-> optional question -> Infer_intent; Head_task conditioned on the final
+intents -> pi_ask^task -> optional question -> Infer_task; then pi_act
+builds the assistance goals. ``Robot.learn`` takes the judge's offline
+labels after the step; ``Robot.end_of_day`` retrains the heads on all data
+since day 0 and lets the ask policies update.
+
+The robot never receives the latent need: ``act`` takes an Observation, a
+SceneCatalog, an ``ask`` callback and a Budget. The only exception is the
+Oracle baseline's selection (see :mod:`reasoning.baselines`), which is given
+a privileged callable by the episode and is documented as the upper bound.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections import Counter
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from pact_drake.world import (
+    Answer,
+    Assistance,
+    CollaborationType,
+    Feedback,
+    Goal,
+    Intent,
+    Observation,
+    Question,
+    SceneCatalog,
+    Scored,
+    Stage,
+    StageRecord,
+    Task,
+)
+
+from .ask_policy import AskContext, AskDecision, AskPolicy, Budget, RobotState
+from .candidates import (
+    INTENT_ROW_DIM,
+    TASK_ROW_DIM,
+    IntentInputs,
+    TaskInputs,
+    history_intent_votes,
+)
+from .checkpoint import (
+    HISTORY_FILE,
+    CheckpointError,
+    load_checkpoint,
+    save_checkpoint,
+)
+from .config import RobotConfig
+from .history import HistoryRecord, HistoryStore
+from .infer import infer_intent, infer_task, is_observed_task
+from .intent_head import IntentHead
+from .state import Context, Persona, build_state, encode_context
+from .task_head import TaskHead
+from .vocabulary import IntentVocabulary, load_vocabulary
+
+
+@dataclass(frozen=True)
+class RobotStep:
+    """What the robot did at one step (the episode copies it into the StepRecord).
+
+    ``internals`` holds the robot's own working data for :meth:`Robot.learn`
+    (feature rows, ask contexts); it is robot-private and not logged.
+    """
+
+    intent_stage: StageRecord
+    task_stage: StageRecord
+    assistance: Assistance
+    state: RobotState
+    timings: dict[str, float] = field(default_factory=dict)
+    internals: dict[str, Any] = field(default_factory=dict, repr=False, compare=False)
+
+
+class Selection:
+    """How the kept sets are formed: PACT's threshold filter (the default).
+
+    Baselines (:mod:`reasoning.baselines`) override these hooks.
+    """
+
+    name = "threshold"
+    learns = True  # whether the heads train on the judge's labels
+
+    def intent_kept(self, head: IntentHead, scores: np.ndarray) -> np.ndarray:
+        return head.filter(scores)
+
+    def task_kept(self, head: TaskHead, scores: np.ndarray, observation: Observation
+                  ) -> np.ndarray:
+        return head.filter(scores, observation)
+
+    def intent_override(self, observation: Observation) -> tuple[Scored, ...] | None:
+        """Replace the intent head's output entirely (the Oracle does); None = no."""
+        return None
+
+    def task_override(self, observation: Observation) -> tuple[Scored, ...] | None:
+        return None
+
+
+def _question_text(stage: str, kept: tuple[Any, ...]) -> str:
+    if stage == Stage.INTENT:
+        if not kept:
+            return "What are you trying to do right now?"
+        guesses = "; or ".join(f"'{i.text}'" for i in kept)
+        return f"Are you trying to {guesses}? What is your goal right now?"
+    if not kept:
+        return "What would you like me to help with next?"
+    guesses = "; ".join(t.text for t in kept)
+    return f"Should I {guesses}? Which objects and places do you need?"
+
+
+def handover_receptacle(catalog: SceneCatalog, observation: Observation,
+                        excluded: tuple[str, ...]) -> str:
+    """The surface in the person's room nearest the person (any room if none there)."""
+    usable = [r for r in catalog.receptacles if r.kind not in excluded]
+    if not usable:
+        raise ValueError(f"scene '{catalog.name}' has no receptacle usable for a hand-over")
+    in_room = [r for r in usable if r.room == observation.person_room]
+    pool = in_room or usable
+    px, py = observation.person_xy
+    return min(pool, key=lambda r: (math.hypot(r.center[0] - px, r.center[1] - py), r.id)).id
+
+
+def pi_act(observation: Observation, catalog: SceneCatalog, tasks: tuple[Task, ...],
+           config: RobotConfig) -> Assistance:
+    """Goals for the final tasks: Type 1 pick_place, Type 2 bring_to_person."""
+    goals: list[Goal] = []
+    seen: set[str] = set()
+    handover: str | None = None
+    for t in tasks:
+        if t.object_id in seen or is_observed_task(t, observation):
+            continue
+        try:
+            catalog.object(t.object_id)
+        except KeyError as err:
+            raise ValueError(f"pi_act: task '{t.text}': {err.args[0]}") from err
+        seen.add(t.object_id)
+        if observation.collaboration == CollaborationType.PICK_PLACE:
+            try:
+                catalog.receptacle(t.receptacle)
+            except KeyError as err:
+                raise ValueError(f"pi_act: task '{t.text}': {err.args[0]}") from err
+            goals.append(Goal("pick_place", t.object_id, t.receptacle))
+        else:
+            if handover is None:
+                handover = handover_receptacle(catalog, observation,
+                                               config.handover_excluded_kinds)
+            goals.append(Goal("bring_to_person", t.object_id, handover))
+    return Assistance(goals=tuple(goals))
+
+
+class Robot:
+    """PACT's robot: heads, history, two ask policies, and the Algorithm 1 loop."""
+
+    def __init__(
+        self,
+        config: RobotConfig,
+        intent_policy: AskPolicy,
+        task_policy: AskPolicy,
+        seed: int,
+        *,
+        use_history: bool = True,
+        use_intent_stage: bool = True,
+        use_persona: bool = True,
+        selection: Selection | None = None,
+        vocabulary: IntentVocabulary | None = None,
+        history_path: Path | None = None,
+        method: str = "",
+    ) -> None:
+        self.config = config
+        self.intent_policy = intent_policy
+        self.task_policy = task_policy
+        self.seed = int(seed)
+        self.use_history = use_history
+        self.use_intent_stage = use_intent_stage
+        self.use_persona = use_persona
+        self.selection = selection or Selection()
+        self.vocabulary = vocabulary or load_vocabulary()
+        self.method = method
+        self.intent_head = IntentHead(config, self.vocabulary, self.seed)
+        self.task_head = TaskHead(config, self.vocabulary, self.seed, self.intent_head.encoder)
+        self.history = HistoryStore(decay=config.history_decay,
+                                    hours_per_day=config.hours_per_day, path=history_path)
+        self.personas: dict[str, Persona] = {}
+        self.days_trained = 0
+
+    # ------------------------------------------------------------------ act
+    def _persona(self, label: str) -> Persona | None:
+        if not self.use_persona:
+            return None
+        return self.personas.get(label)
+
+    def act(
+        self,
+        observation: Observation,
+        catalog: SceneCatalog,
+        ask: Callable[[Question], Answer],
+        budget: Budget,
+        person_label: str = "",
+    ) -> RobotStep:
+        """One step of Algorithm 1; returns what was inferred, asked and will be done."""
+        t0 = time.perf_counter()
+        ctx = encode_context(observation, catalog)
+        if self.use_history and len(self.history):
+            retrieved = self.history.retrieve(ctx.embedding, observation.day, observation.hour,
+                                              self.config.history_top_k)
+            object_votes = self.history.object_votes(ctx.embedding, observation.day,
+                                                     observation.hour, self.config.history_top_k)
+        else:
+            retrieved, object_votes = (), {}
+        persona = self._persona(person_label)
+        state = build_state(observation, retrieved, persona, person_label)
+        intent_inputs = IntentInputs(history_votes=history_intent_votes(state),
+                                     persona_freq=persona.frequencies() if persona else {})
+        t_state = time.perf_counter()
+
+        # --- m = intent ------------------------------------------------------
+        internals: dict[str, Any] = {"ctx": ctx, "catalog": catalog,
+                                     "intent_inputs": intent_inputs}
+        if self.use_intent_stage:
+            override = self.selection.intent_override(observation)
+            if override is not None:
+                scored, rows = override, None
+            else:
+                cset = self.intent_head.propose(ctx, observation, catalog, intent_inputs)
+                scores = self.intent_head.score(cset)
+                kept = self.selection.intent_kept(self.intent_head, scores)
+                scored = tuple(Scored(c, float(s), bool(k))
+                               for c, s, k in zip(cset.items, scores, kept, strict=True))
+                rows = cset.rows
+            intent_stage, intent_ctx, intent_dec = self._stage(
+                Stage.INTENT, scored, state, budget, ask, self.intent_policy, (),
+                lambda a: infer_intent(scored, a))
+            internals.update(intent_rows=rows, intent_ctx=intent_ctx, intent_dec=intent_dec)
+            final_intents: tuple[Intent, ...] = tuple(intent_stage.final)
+        else:
+            intent_stage = StageRecord(Stage.INTENT, (), False, False, None, None, None, (),
+                                       {"skipped": True})
+            final_intents = ()
+        t_intent = time.perf_counter()
+
+        # --- m = task ----------------------------------------------------------
+        weights = self._intent_weights(intent_stage, final_intents)
+        task_inputs = TaskInputs(intent_weights=weights, history_object_votes=object_votes)
+        internals["task_inputs"] = task_inputs
+        override = self.selection.task_override(observation)
+        if override is not None:
+            tscored, trows = override, None
+        else:
+            tset = self.task_head.propose(final_intents, ctx, observation, catalog, task_inputs)
+            tscores = self.task_head.score(tset)
+            tkept = self.selection.task_kept(self.task_head, tscores, observation)
+            tscored = tuple(Scored(c, float(s), bool(k))
+                            for c, s, k in zip(tset.items, tscores, tkept, strict=True))
+            trows = tset.rows
+        task_stage, task_ctx, task_dec = self._stage(
+            Stage.TASK, tscored, state, budget, ask, self.task_policy, final_intents,
+            lambda a: infer_task(tscored, a, observation))
+        internals.update(task_rows=trows, task_ctx=task_ctx, task_dec=task_dec,
+                         final_intents=final_intents)
+        t_task = time.perf_counter()
+
+        assistance = pi_act(observation, catalog, tuple(task_stage.final), self.config)
+        t_end = time.perf_counter()
+        timings = {"state_s": t_state - t0, "intent_s": t_intent - t_state,
+                   "task_s": t_task - t_intent, "act_s": t_end - t_task, "total_s": t_end - t0}
+        return RobotStep(intent_stage, task_stage, assistance, state, timings, internals)
+
+    def _intent_weights(self, stage: StageRecord, finals: tuple[Intent, ...]
+                        ) -> tuple[float, ...]:
+        if stage.answer is not None and stage.answer.intent is not None:
+            return (1.0,) * len(finals)
+        by_id = {s.candidate.id: s.score for s in stage.candidates}
+        return tuple(float(by_id.get(i.id, 1.0)) for i in finals)
+
+    def _stage(
+        self, stage: str, scored: tuple[Scored, ...], state: RobotState, budget: Budget,
+        ask: Callable[[Question], Answer], policy: AskPolicy, final_intents: tuple[Intent, ...],
+        infer: Callable[[Answer | None], tuple],
+    ) -> tuple[StageRecord, AskContext, AskDecision]:
+        """Ask-or-act at one stage: pi_ask, the hard budget, the question, Infer_m."""
+        ctx = AskContext(stage=stage, state=state, candidates=scored, budget_left=budget.left,
+                         budget_total=budget.per_day, final_intents=final_intents)
+        decision = policy.decide(ctx)
+        if decision.probability is not None and not math.isfinite(decision.probability):
+            raise ValueError(f"{stage} ask policy {policy.name!r} returned probability "
+                             f"{decision.probability}")
+        asked = bool(decision.ask) and budget.try_spend()
+        question = answer = None
+        if asked:
+            kept = tuple(s.candidate for s in scored if s.kept)
+            question = Question(stage=stage, text=_question_text(stage, kept))
+            answer = ask(question)
+            if answer is not None and not isinstance(answer, Answer):
+                raise TypeError(f"ask callback returned {type(answer).__name__}, not Answer")
+            if answer is not None and answer.stage != stage:
+                raise ValueError(f"ask callback answered stage '{answer.stage}' to a "
+                                 f"'{stage}' question")
+        final = infer(answer)
+        record = StageRecord(stage=stage, candidates=scored, asked=asked,
+                             policy_wanted_ask=bool(decision.ask),
+                             ask_probability=decision.probability, question=question,
+                             answer=answer, final=tuple(final), policy_info=dict(decision.info))
+        return record, ctx, decision
+
+    # ---------------------------------------------------------------- learn
+    @staticmethod
+    def _labels(stage: StageRecord, labels: tuple[bool, ...], what: str) -> np.ndarray | None:
+        if not stage.candidates or not labels:
+            return None
+        if len(labels) != len(stage.candidates):
+            raise ValueError(f"Feedback.{what} has {len(labels)} labels for "
+                             f"{len(stage.candidates)} {stage.stage} candidates")
+        return np.array(labels, dtype=np.float32)
+
+    def learn(self, step: RobotStep, feedback: Feedback) -> None:
+        """Store the judge's labels, answers and verdicts; record the ask outcomes."""
+        w = step.internals
+        obs = step.state.observation
+        ctx: Context = w["ctx"]
+        catalog: SceneCatalog = w["catalog"]
+        i_stage, t_stage = step.intent_stage, step.task_stage
+        i_labels = self._labels(i_stage, feedback.intent_candidate_labels,
+                                "intent_candidate_labels")
+        t_labels = self._labels(t_stage, feedback.task_candidate_labels, "task_candidate_labels")
+        if self.selection.learns:
+            if i_labels is not None and w.get("intent_rows") is not None:
+                self.intent_head.add_examples(w["intent_rows"], i_labels)
+            if i_stage.answer is not None and i_stage.answer.intent is not None:
+                rows = self.intent_head.rows_for((i_stage.answer.intent,), ctx, obs, catalog,
+                                                 w["intent_inputs"])
+                if len(rows):
+                    self.intent_head.add_examples(rows, np.ones(len(rows), dtype=np.float32))
+            if t_labels is not None and w.get("task_rows") is not None:
+                self.task_head.add_examples(w["task_rows"], t_labels)
+            if t_stage.answer is not None and t_stage.answer.tasks:
+                tasks = tuple(t for t in t_stage.answer.tasks if not is_observed_task(t, obs))
+                rows = self.task_head.rows_for(tasks, w["final_intents"], ctx, obs, catalog,
+                                               w["task_inputs"])
+                if len(rows):
+                    self.task_head.add_examples(rows, np.ones(len(rows), dtype=np.float32))
+        self.history.append(self._history_record(step, feedback, i_labels, t_labels))
+        if "intent_ctx" in w:
+            self.intent_policy.record(w["intent_ctx"], w["intent_dec"], i_stage.asked,
+                                      bool(feedback.intent_ask_needed))
+        self.task_policy.record(w["task_ctx"], w["task_dec"], t_stage.asked,
+                                bool(feedback.task_ask_needed))
+
+    def _history_record(self, step: RobotStep, feedback: Feedback,
+                        i_labels: np.ndarray | None, t_labels: np.ndarray | None
+                        ) -> HistoryRecord:
+        obs = step.state.observation
+        ctx: Context = step.internals["ctx"]
+        i_stage, t_stage = step.intent_stage, step.task_stage
+        known: Intent | None = None
+        if i_stage.answer is not None and i_stage.answer.intent is not None:
+            known = i_stage.answer.intent
+        elif i_labels is not None and i_labels.any():
+            positives = [s for s, y in zip(i_stage.candidates, i_labels, strict=True) if y]
+            known = max(positives, key=lambda s: s.score).candidate
+        approved: list[str] = []
+        if t_labels is not None:
+            approved += [s.candidate.object_id
+                         for s, y in zip(t_stage.candidates, t_labels, strict=True) if y]
+        if t_stage.answer is not None:
+            approved += [t.object_id for t in t_stage.answer.tasks]
+        answers = tuple(a.text for a in (i_stage.answer, t_stage.answer) if a is not None)
+        return HistoryRecord(
+            day=obs.day, hour=obs.hour, collaboration=int(obs.collaboration),
+            context_phrases=ctx.phrases, context_text=ctx.text,
+            final_intents=tuple(i.id for i in i_stage.final),
+            final_tasks=tuple(t.text for t in t_stage.final),
+            intent_id=known.id if known else None, intent_text=known.text if known else None,
+            intent_confirmed=known is not None,
+            approved_objects=tuple(dict.fromkeys(approved)),
+            asked_intent=i_stage.asked, asked_task=t_stage.asked, answer_texts=answers,
+            assistance_score=float(feedback.assistance_score),
+            intent_correct=bool(feedback.intent_correct),
+            person_label=step.state.person_label, person_room=obs.person_room,
+        )
+
+    # ------------------------------------------------------------ day end
+    def _refresh_personas(self) -> None:
+        personas: dict[str, Persona] = {}
+        for r in self.history.records:
+            p = personas.setdefault(r.person_label, Persona(Counter(), {}, Counter()))
+            if r.intent_id:
+                p.intent_counts[r.intent_id] += 1
+                p.intent_texts[r.intent_id] = r.intent_text or r.intent_id
+            if r.person_room:
+                p.room_counts[r.person_room] += 1
+        self.personas = personas
+
+    def end_of_day(self, day: int) -> dict[str, float]:
+        """Retrain both heads on all data since day 0; update the ask policies."""
+        t0 = time.perf_counter()
+        stats: dict[str, float] = {}
+        if self.selection.learns:
+            stats.update(self.intent_head.train(day))
+            stats.update(self.task_head.train(day))
+        for stage, policy in ((Stage.INTENT, self.intent_policy), (Stage.TASK, self.task_policy)):
+            for k, v in (policy.end_of_day(day) or {}).items():
+                stats[f"{stage}_policy/{k}"] = float(v)
+        self._refresh_personas()
+        self.days_trained = day + 1
+        stats["history_records"] = float(len(self.history))
+        stats["seconds"] = time.perf_counter() - t0
+        return stats
+
+    # ---------------------------------------------------------- checkpoint
+    def _fingerprint(self) -> dict[str, Any]:
+        return {"intent_row_dim": INTENT_ROW_DIM, "task_row_dim": TASK_ROW_DIM,
+                "intent_hidden": self.config.intent_hidden,
+                "task_hidden": self.config.task_hidden,
+                "vocabulary": list(self.vocabulary.ids),
+                "intent_policy": type(self.intent_policy).__name__,
+                "task_policy": type(self.task_policy).__name__}
+
+    def save(self, directory: Path) -> None:
+        """Heads, policies, training buffers and the history (JSON lines)."""
+        directory = Path(directory)
+        payload = {
+            "intent_head": self.intent_head.scorer.state_dict(),
+            "task_head": self.task_head.scorer.state_dict(),
+            "intent_policy": self.intent_policy.state_dict(),
+            "task_policy": self.task_policy.state_dict(),
+            "days_trained": self.days_trained,
+        }
+        save_checkpoint(directory, payload, self._fingerprint())
+        self.history.save(directory / HISTORY_FILE)
+
+    def load(self, directory: Path) -> None:
+        """Restore a :meth:`save`; a mismatching checkpoint raises CheckpointError."""
+        directory = Path(directory)
+        data = load_checkpoint(directory, self._fingerprint())
+        for key in ("intent_head", "task_head", "intent_policy", "task_policy"):
+            if key not in data:
+                raise CheckpointError(f"{directory}: checkpoint lacks '{key}'")
+        self.intent_head.scorer.load_state_dict(data["intent_head"])
+        self.task_head.scorer.load_state_dict(data["task_head"])
+        try:
+            self.intent_policy.load_state_dict(data["intent_policy"])
+            self.task_policy.load_state_dict(data["task_policy"])
+        except (ValueError, KeyError, RuntimeError) as err:
+            raise CheckpointError(f"{directory}: ask policy state does not match: {err}") from err
+        self.days_trained = int(data.get("days_trained", 0))
+        history_file = directory / HISTORY_FILE
+        if history_file.exists():
+            self.history.load(history_file)
+        self._refresh_personas()

@@ -1,0 +1,280 @@
+"""The episode loop: every method runs, same seed same records, kill and resume.
+
+None-fidelity episodes run the real simulated person, judge and robot (no
+Drake); the physical episode (slow) runs the station and the executor too.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from pact_drake import episode as episode_mod
+from pact_drake.episode import run_episode
+from pact_drake.run_dir import FORMAT_VERSION, RunDir, RunDirError
+from pact_drake.scenario import load_scenario
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def _scenario(method="ASK-RL", days=1, steps=12, collaboration=1, fidelity="none",
+              setting="same_person_same_scene", seed=0, name="default"):
+    return load_scenario(name, [
+        f"episode.method={method}", f"episode.days={days}", f"episode.steps_per_day={steps}",
+        f"episode.collaboration={collaboration}", f"episode.fidelity={fidelity}",
+        f"episode.setting={setting}", f"random_seed={seed}",
+    ])
+
+
+def _strip(d):
+    """A record dict without wall-clock timings (everything else must match)."""
+    d = dict(d)
+    d.pop("timings", None)
+    return d
+
+
+def _records(path: Path) -> list[dict]:
+    return [_strip(json.loads(line)) for line in (path / "records.jsonl").read_text().splitlines()]
+
+
+def _methods():
+    from reasoning.methods import METHODS, list_methods
+
+    out = []
+    for m in list_methods():
+        needs_llm = getattr(METHODS[m], "needs_backend", False)
+        out.append(pytest.param(m, marks=pytest.mark.llm) if needs_llm else m)
+    return out
+
+
+def test_full_day_default_method_type1(tmp_path):
+    """One full 12-step day of the default method: records, metrics, budget."""
+    result = run_episode(_scenario(), tmp_path / "run", progress=False)
+    recs = result.records
+    assert len(recs) == 12
+    assert [r.hour for r in recs] == list(range(9, 21))
+    assert all(r.collaboration == 1 and r.outcome.fidelity == "none" for r in recs)
+    assert all(r.observation.task_text for r in recs)  # Type 1 shows the first task's text
+    assert all(not r.errors for r in recs), [r.errors for r in recs if r.errors]
+    asked = sum(r.questions_asked for r in recs)
+    assert asked <= load_scenario("default").episode.ask_budget
+    assert result.summary["steps"] == 12
+    assert (tmp_path / "run" / "metrics" / "summary.json").exists()
+    assert json.loads((tmp_path / "run" / "meta.json").read_text())["status"] == "complete"
+
+
+def test_type2_observation_hides_task_text(tmp_path):
+    result = run_episode(_scenario(collaboration=2, steps=3), tmp_path / "run", progress=False)
+    assert all(r.observation.task_text is None for r in result.records)
+    assert all(len(r.need.tasks) == 5 for r in result.records)
+
+
+@pytest.mark.parametrize("method", _methods())
+def test_one_day_every_method(tmp_path, method):
+    result = run_episode(_scenario(method=method, steps=3), tmp_path / "run", progress=False)
+    assert len(result.records) == 3
+    assert all(not r.errors for r in result.records), [r.errors for r in result.records]
+    assert {r.method for r in result.records} == {method}
+
+
+def test_same_seed_identical_records(tmp_path):
+    sc = _scenario(days=2, steps=3, setting="diff_people_same_scene")
+    run_episode(sc, tmp_path / "a", progress=False)
+    run_episode(sc, tmp_path / "b", progress=False)
+    a, b = _records(tmp_path / "a"), _records(tmp_path / "b")
+    assert len(a) == 6 and a == b
+    assert [r["person"] for r in a] == ["person_01"] * 3 + ["person_02"] * 3
+
+
+def test_different_seed_changes_needs(tmp_path):
+    run_episode(_scenario(steps=4, seed=0), tmp_path / "a", progress=False)
+    run_episode(_scenario(steps=4, seed=1), tmp_path / "b", progress=False)
+    a, b = _records(tmp_path / "a"), _records(tmp_path / "b")
+    assert [r["need"] for r in a] != [r["need"] for r in b]
+
+
+class _Stop(Exception):
+    pass
+
+
+def test_interrupt_and_resume_gives_identical_records(tmp_path):
+    """Stop after step 4 (mid day 2), resume: the same records as one clean run."""
+    sc = _scenario(days=2, steps=4)
+    run_episode(sc, tmp_path / "clean", progress=False)
+
+    def stop(index):
+        if index == 4:
+            raise _Stop
+
+    with pytest.raises(_Stop):
+        run_episode(sc, tmp_path / "cut", progress=False, after_step=stop)
+    assert len(_records(tmp_path / "cut")) == 5
+    result = run_episode(sc, tmp_path / "cut", progress=False, resume=True)
+    assert result.resumed_from == 5
+    assert _records(tmp_path / "cut") == _records(tmp_path / "clean")
+
+
+def test_killed_subprocess_resumes_identically(tmp_path):
+    """SIGKILL a real run after a few steps, resume it, compare with a clean run."""
+    sc_args = dict(days=1, steps=6)
+    run_episode(_scenario(**sc_args), tmp_path / "clean", progress=False)
+    code = (
+        "import sys; sys.path.insert(0, %r); sys.path.insert(0, %r)\n"
+        "from test_episode import _scenario\n"
+        "from pact_drake.episode import run_episode\n"
+        "run_episode(_scenario(days=1, steps=6), %r, progress=False)\n"
+    ) % (str(ROOT), str(ROOT / "tests"), str(tmp_path / "cut"))
+    env = {**os.environ, "HF_HUB_OFFLINE": "1", "TRANSFORMERS_OFFLINE": "1"}
+    proc = subprocess.Popen([sys.executable, "-c", code], env=env)
+    records = tmp_path / "cut" / "records.jsonl"
+    deadline = time.time() + 240
+    while time.time() < deadline and proc.poll() is None:
+        if records.exists() and len(records.read_text().splitlines()) >= 3:
+            break
+        time.sleep(0.05)
+    assert proc.poll() is None, "the run finished before it could be killed"
+    os.kill(proc.pid, signal.SIGKILL)
+    proc.wait()
+    done = len(records.read_text().splitlines())
+    assert 3 <= done < 6
+    result = run_episode(_scenario(**sc_args), tmp_path / "cut", progress=False, resume=True)
+    assert result.resumed_from >= 3
+    assert _records(tmp_path / "cut") == _records(tmp_path / "clean")
+
+
+def test_failing_component_is_recorded_and_the_episode_goes_on(tmp_path):
+    from reasoning.config import RobotConfig
+    from reasoning.methods import make_robot
+
+    class Flaky:
+        """The real robot, except that act raises at the second step."""
+
+        def __init__(self, ep):
+            self.inner = make_robot("ASK-RL", RobotConfig(), 0)
+            self.calls = 0
+
+        def act(self, *a, **k):
+            self.calls += 1
+            if self.calls == 2:
+                raise RuntimeError("simulated planner crash")
+            return self.inner.act(*a, **k)
+
+        def __getattr__(self, name):
+            return getattr(self.inner, name)
+
+    result = run_episode(_scenario(steps=3), tmp_path / "run", progress=False,
+                         robot_factory=Flaky)
+    errs = [r.errors for r in result.records]
+    assert errs[0] == () and errs[2] == ()
+    assert any("robot: RuntimeError: simulated planner crash" in e for e in errs[1])
+    assert result.records[1].feedback.assistance_score == 0.0
+    assert "simulated planner crash" in (tmp_path / "run" / "logs" / "episode.log").read_text()
+
+
+def test_resume_refuses_other_scenario_and_version(tmp_path):
+    run_episode(_scenario(steps=2), tmp_path / "run", progress=False)
+    with pytest.raises(RunDirError, match="different scenario"):
+        run_episode(_scenario(steps=3), tmp_path / "run", progress=False)
+    with pytest.raises(RunDirError, match="already holds a run"):
+        run_episode(_scenario(steps=2), tmp_path / "run", progress=False, resume=False)
+    meta = json.loads((tmp_path / "run" / "meta.json").read_text())
+    meta["format_version"] = FORMAT_VERSION + 1
+    (tmp_path / "run" / "meta.json").write_text(json.dumps(meta))
+    with pytest.raises(RunDirError, match="format version"):
+        run_episode(_scenario(steps=2), tmp_path / "run", progress=False)
+
+
+def test_cli_run_and_report(tmp_path, capsys):
+    import argparse
+
+    from pact_drake import commands
+
+    parser = argparse.ArgumentParser()
+    sub = parser.add_subparsers(dest="cmd")
+    for name, add, handler in commands.COMMANDS:
+        p = sub.add_parser(name)
+        add(p)
+        p.set_defaults(handler=handler)
+    out = tmp_path / "run"
+    args = parser.parse_args(["run", "--fidelity", "none", "--steps-per-day", "2",
+                              "--out", str(out), "--no-progress"])
+    assert args.handler(args) == 0
+    assert (out / "figures" / "task_f1_by_day.png").stat().st_size > 0
+    assert (out / "scenario.yaml").exists() and (out / "records.jsonl").exists()
+    args = parser.parse_args(["run", "--fidelity", "none", "--steps-per-day", "2",
+                              "--out", str(out), "--no-progress"])
+    assert args.handler(args) == 2  # exists, no --resume
+    args = parser.parse_args(["run", "--method", "ASK-Telepathy", "--out", str(tmp_path / "x")])
+    assert args.handler(args) == 2
+    assert "valid methods" in capsys.readouterr().err
+    args = parser.parse_args(["report", str(out), "--out", str(tmp_path / "rep")])
+    assert args.handler(args) == 0
+    assert (tmp_path / "rep" / "summary.md").exists()
+
+
+def test_sweep_workers_match_serial(tmp_path):
+    from pact_drake.protocol import plan_protocol
+    from pact_drake.sweep import run_specs
+
+    specs = plan_protocol(["ASK-RL", "No-Ask"], ["same_person_same_scene"], [1], [0],
+                          days=1, steps_per_day=2, fidelity="none")
+    serial = run_specs(specs, tmp_path / "serial", workers=1, progress=False)
+    parallel = run_specs(specs, tmp_path / "parallel", workers=2, progress=False)
+    assert not any(o.error for o in serial + parallel), [o.error for o in serial + parallel]
+    for s in specs:
+        assert _records(tmp_path / "serial" / s.run_name) == \
+            _records(tmp_path / "parallel" / s.run_name)
+
+
+def test_ray_address_without_ray_is_a_clear_error(tmp_path):
+    pytest.importorskip("pact_drake.sweep")
+    try:
+        import ray  # noqa: F401
+
+        pytest.skip("ray is installed")
+    except ImportError:
+        pass
+    from pact_drake.protocol import plan_protocol
+    from pact_drake.sweep import run_specs
+
+    specs = plan_protocol(["ASK-RL"], ["same_person_same_scene"], [1], [0], check=False)
+    with pytest.raises(RuntimeError, match="needs Ray"):
+        run_specs(specs, tmp_path, ray_address="auto", progress=False)
+
+
+@pytest.mark.slow
+def test_two_step_physical_episode(tmp_path):
+    sc = _scenario(steps=2, fidelity="physics", name="quick")
+    result = run_episode(sc, tmp_path / "run", progress=False)
+    assert len(result.records) == 2
+    for r in result.records:
+        assert r.outcome.fidelity == "physics"
+        assert r.observation.moved_object == r.need.tasks[0].object_id
+        assert len(r.outcome.goals) == len(r.assistance.goals)
+
+
+def test_move_object_keeps_other_objects():
+    from pact_drake.catalog import list_scenes, load_scene
+
+    cat = load_scene(list_scenes()[0])
+    o, rec = cat.objects[0], cat.receptacles[-1]
+    moved = episode_mod.move_object(cat, o.id, rec.id, (0.01, -0.02))
+    assert moved.object(o.id).receptacle == rec.id and moved.object(o.id).xy == (0.01, -0.02)
+    assert moved.objects[1:] == cat.objects[1:]
+
+
+def test_run_dir_truncates_a_torn_line(tmp_path):
+    rd = RunDir(tmp_path / "r")
+    rd.create({"method": "x"}, "a: 1\n")
+    with open(rd.records_path, "a") as f:
+        f.write('{"a": 1}\n{"b": 2}\n{"c": ')
+    assert len(rd.read_record_dicts()) == 2
+    rd.truncate_records(1)
+    assert rd.read_record_dicts() == [{"a": 1}]

@@ -1,0 +1,272 @@
+"""The Robot: Algorithm 1, budget, Infer, pi_act, learning, checkpoints, methods."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+import torch
+
+from pact_drake.world import (
+    Answer,
+    CollaborationType,
+    Feedback,
+    Intent,
+    Need,
+    Question,
+    Stage,
+    Task,
+)
+from reasoning.ask_policy import Budget
+from reasoning.checkpoint import CheckpointError
+from reasoning.config import RobotConfig
+from reasoning.robot import Robot, RobotStep
+from reasoning.vocabulary import load_vocabulary
+from tests.reasoning_fixtures import ScriptedPolicy, scene, type1_observation, type2_observation
+
+CONFIG = RobotConfig(epochs=30, min_training_examples=4)
+
+
+@pytest.fixture(scope="module")
+def catalog():
+    return scene()
+
+
+@pytest.fixture(scope="module")
+def vocabulary():
+    return load_vocabulary()
+
+
+def make(vocabulary, intent_ask=False, task_ask=False, seed=0, **kw) -> Robot:
+    return Robot(CONFIG, ScriptedPolicy(intent_ask), ScriptedPolicy(task_ask), seed,
+                 vocabulary=vocabulary, **kw)
+
+
+def silent(question: Question) -> Answer:
+    return Answer(stage=question.stage, text="")
+
+
+def feedback_for(step: RobotStep, good_intent: str, good_objects: set[str]) -> Feedback:
+    i_labels = tuple(s.candidate.id == good_intent for s in step.intent_stage.candidates)
+    t_labels = tuple(s.candidate.object_id in good_objects for s in step.task_stage.candidates)
+    return Feedback(intent_correct=any(i_labels), task_correct=t_labels, task_recall=(),
+                    assistance_score=float(all(t_labels) and bool(t_labels)),
+                    intent_ask_needed=not any(i_labels), task_ask_needed=not any(t_labels),
+                    intent_candidate_labels=i_labels, task_candidate_labels=t_labels)
+
+
+def test_act_fills_both_stages(catalog, vocabulary):
+    robot = make(vocabulary)
+    step = robot.act(type1_observation(), catalog, silent, Budget(3))
+    for stage, record in ((Stage.INTENT, step.intent_stage), (Stage.TASK, step.task_stage)):
+        assert record.stage == stage
+        assert record.candidates and not record.asked and record.question is None
+        assert record.final == tuple(s.candidate for s in sorted(
+            (s for s in record.candidates if s.kept), key=lambda s: -s.score))
+    # the task stage was conditioned on the final intents
+    ctx = robot.task_policy.contexts[0]
+    assert ctx.final_intents == step.intent_stage.final
+    assert ctx.stage == Stage.TASK and ctx.budget_left == 3
+    assert [g.kind for g in step.assistance.goals] == ["pick_place"] * len(step.task_stage.final)
+    assert {g.object_id for g in step.assistance.goals} == {
+        t.object_id for t in step.task_stage.final}
+
+
+def test_budget_is_enforced_outside_the_policy(catalog, vocabulary):
+    asked: list[Question] = []
+
+    def ask(q):
+        asked.append(q)
+        return Answer(q.stage, "")
+
+    robot = make(vocabulary, intent_ask=True, task_ask=True)
+    budget = Budget(1)
+    step = robot.act(type1_observation(), catalog, ask, budget)
+    assert step.intent_stage.asked and step.intent_stage.policy_wanted_ask
+    assert not step.task_stage.asked and step.task_stage.policy_wanted_ask
+    assert len(asked) == 1 and asked[0].stage == Stage.INTENT and budget.left == 0
+    assert robot.task_policy.contexts[0].budget_left == 0
+
+
+def test_intent_answer_regenerates_tasks(catalog, vocabulary):
+    clarified = vocabulary.get("make_coffee").as_intent()
+
+    def ask(q):
+        return Answer(q.stage, "coffee", intent=clarified if q.stage == Stage.INTENT else None)
+
+    robot = make(vocabulary, intent_ask=True)
+    obs = type1_observation()
+    step = robot.act(obs, catalog, ask, Budget(5))
+    assert step.intent_stage.final == (clarified,)
+    coffee_objects = {"coffee_can", "mug", "tumbler", "pitcher", "water_bottle", "sugar_box"}
+    for s in step.task_stage.candidates:
+        assert s.candidate.object_kind in coffee_objects
+        assert catalog.receptacle(s.candidate.receptacle).kind == "counter"
+
+
+def test_task_answer_replaces_tasks(catalog, vocabulary):
+    tasks = (
+        Task("pick_place", "put the white bowl on the dining table", "white_bowl", "bowl",
+             "kitchenware", "dining_table", "kitchen_counter"),  # observed: dropped
+        Task("pick_place", "put the banana on the dining table", "banana", "banana", "fruit",
+             "kitchen_counter", "dining_table"),
+        Task("pick_place", "put the cereal box on the table", "cereal_box", "cereal_box", "food",
+             "dining_table", "pantry_top"),
+    )
+
+    def ask(q):
+        return Answer(q.stage, "these", tasks=tasks if q.stage == Stage.TASK else ())
+
+    robot = make(vocabulary, task_ask=True)
+    step = robot.act(type1_observation(), catalog, ask, Budget(5))
+    assert step.task_stage.asked and step.task_stage.final == tasks[1:]
+    assert [(g.object_id, g.receptacle) for g in step.assistance.goals] == [
+        ("banana", "kitchen_counter"), ("cereal_box", "dining_table")]
+
+
+def test_type2_brings_objects_to_the_person(catalog, vocabulary):
+    robot = make(vocabulary)
+    obs = type2_observation()
+    step = robot.act(obs, catalog, silent, Budget(0))
+    assert step.assistance.goals
+    handover = {g.receptacle for g in step.assistance.goals}
+    assert len(handover) == 1
+    rec = catalog.receptacle(handover.pop())
+    assert rec.room == obs.person_room
+    best = min((r for r in catalog.receptacles if r.room == obs.person_room
+                and r.kind not in CONFIG.handover_excluded_kinds),
+               key=lambda r: math.hypot(r.center[0] - obs.person_xy[0],
+                                        r.center[1] - obs.person_xy[1]))
+    assert rec.id == best.id
+    assert all(g.kind == "bring_to_person" for g in step.assistance.goals)
+
+
+def _run_days(robot: Robot, catalog, days: int = 2):
+    decisions = []
+    for day in range(days):
+        budget = Budget(2)
+        for hour, obs_fn in ((9, type1_observation), (14, type2_observation),
+                             (17, type1_observation)):
+            step = robot.act(obs_fn(day=day, hour=hour), catalog, silent, budget)
+            good = "prepare_breakfast" if obs_fn is type1_observation else "read_book"
+            robot.learn(step, feedback_for(step, good, {"banana", "red_book", "cereal_box"}))
+            decisions.append([(type(s.candidate).__name__, s.score, s.kept)
+                              for s in step.intent_stage.candidates + step.task_stage.candidates])
+        stats = robot.end_of_day(day)
+    return decisions, stats
+
+
+def test_learning_same_seed_same_decisions(catalog, vocabulary):
+    a, stats = _run_days(make(vocabulary, seed=5), catalog)
+    b, _ = _run_days(make(vocabulary, seed=5), catalog)
+    assert a == b
+    assert stats["intent_head/trained"] == 1.0 and stats["task_head/trained"] == 1.0
+    assert stats["history_records"] == 6.0 and stats["seconds"] < 10.0
+    assert stats["intent_policy/days"] == 2.0
+
+
+def test_learn_records_policies_and_history(catalog, vocabulary):
+    robot = make(vocabulary)
+    step = robot.act(type1_observation(), catalog, silent, Budget(1))
+    fb = feedback_for(step, step.intent_stage.candidates[0].candidate.id, set())
+    robot.learn(step, fb)
+    assert robot.intent_policy.records == [(False, fb.intent_ask_needed)]
+    assert robot.task_policy.records == [(False, fb.task_ask_needed)]
+    rec = robot.history.records[-1]
+    assert rec.intent_id == step.intent_stage.candidates[0].candidate.id and rec.intent_confirmed
+    bad = Feedback(True, (), (), 1.0, False, False, intent_candidate_labels=(True,))
+    with pytest.raises(ValueError, match="intent_candidate_labels has 1 labels"):
+        robot.learn(step, bad)
+
+
+def test_checkpoint_round_trip_and_refusal(tmp_path, catalog, vocabulary):
+    robot = make(vocabulary, seed=2)
+    _run_days(robot, catalog, days=1)
+    robot.save(tmp_path / "ckpt")
+    fresh = make(vocabulary, seed=99)
+    fresh.load(tmp_path / "ckpt")
+    obs = type1_observation(day=1, hour=10)
+    s1 = robot.act(obs, catalog, silent, Budget(0))
+    s2 = fresh.act(obs, catalog, silent, Budget(0))
+    assert [c.score for c in s1.intent_stage.candidates] == [
+        c.score for c in s2.intent_stage.candidates]
+    assert s1.task_stage.final == s2.task_stage.final
+    assert len(fresh.history) == len(robot.history) == 3
+
+    other = Robot(RobotConfig(intent_hidden=16), ScriptedPolicy(False), ScriptedPolicy(False),
+                  0, vocabulary=vocabulary)
+    with pytest.raises(CheckpointError, match="intent_hidden"):
+        other.load(tmp_path / "ckpt")
+    path = tmp_path / "ckpt" / "robot.pt"
+    data = torch.load(path, weights_only=True)
+    data["intent_head"]["model"]["net.0.weight"] = torch.zeros(3, 3)
+    torch.save(data, path)
+    with pytest.raises(CheckpointError, match="intent_head"):
+        make(vocabulary).load(tmp_path / "ckpt")
+    data["version"] = 0
+    torch.save(data, path)
+    with pytest.raises(CheckpointError, match="version"):
+        make(vocabulary).load(tmp_path / "ckpt")
+
+
+def test_history_file_resumes(tmp_path, catalog, vocabulary):
+    path = tmp_path / "run" / "history.jsonl"
+    robot = make(vocabulary, history_path=path)
+    _run_days(robot, catalog, days=1)
+    assert len(path.read_text().splitlines()) == 3
+    resumed = make(vocabulary)
+    resumed.history.load(path)
+    assert resumed.history.records == robot.history.records
+
+
+def test_intention_agnostic_and_context_agnostic(catalog, vocabulary):
+    robot = make(vocabulary, use_intent_stage=False)
+    step = robot.act(type1_observation(), catalog, silent, Budget(1))
+    assert step.intent_stage.candidates == () and step.intent_stage.final == ()
+    assert step.task_stage.candidates and step.assistance.goals
+    assert robot.intent_policy.contexts == []
+    robot.learn(step, feedback_for(step, "", {"banana"}))
+
+    blind = make(vocabulary, use_history=False, use_persona=False)
+    _run_days(blind, catalog, days=1)
+    step = blind.act(type1_observation(day=1), catalog, silent, Budget(1))
+    assert step.state.retrieved == () and step.state.inferred_profile == ""
+
+    seeing = make(vocabulary)
+    _run_days(seeing, catalog, days=1)
+    step = seeing.act(type1_observation(day=1), catalog, silent, Budget(1))
+    assert step.state.retrieved and step.state.inferred_profile
+
+
+def test_methods_registry(catalog, vocabulary):
+    methods = pytest.importorskip("reasoning.methods")
+    names = set(methods.list_methods())
+    assert {"No-Ask", "ASK-RL", "ASK-SFT", "ASK-L2D", "ASK-Conformal", "Oracle-Ask",
+            "Direct-Finetuning", "Random", "Oracle", "Intention-Agnostic",
+            "Human-Context-Agnostic"} <= names
+    with pytest.raises(ValueError, match="valid methods: .*ASK-RL"):
+        methods.make_robot("Nope", CONFIG, 0)
+    pytest.importorskip("reasoning.policies.no_ask")
+    need = Need(Intent("prepare_breakfast", "prepare breakfast"), (
+        Task("pick_place", "bowl", "white_bowl", "bowl", "kitchenware", "dining_table",
+             "kitchen_counter"),
+        Task("pick_place", "banana", "banana", "banana", "fruit", "kitchen_counter",
+             "dining_table"),
+    ), CollaborationType.PICK_PLACE)
+    with pytest.raises(ValueError, match="must not receive the oracle"):
+        methods.make_robot("No-Ask", CONFIG, 0, oracle=lambda: need)
+    oracle = methods.make_robot("Oracle", CONFIG, 0, oracle=lambda: need,
+                                vocabulary=vocabulary)
+    step = oracle.act(type1_observation(), catalog, silent, Budget(1))
+    assert step.intent_stage.final == (need.intent,)
+    assert step.task_stage.final == need.tasks[1:]
+    rand = methods.make_robot("Random", CONFIG, 0, vocabulary=vocabulary)
+    step = rand.act(type1_observation(), catalog, silent, Budget(1))
+    assert all(s.kept for s in step.intent_stage.candidates + step.task_stage.candidates)
+    direct = methods.make_robot("Direct-Finetuning", CONFIG, 0, vocabulary=vocabulary)
+    step = direct.act(type1_observation(), catalog, silent, Budget(1))
+    assert sum(s.kept for s in step.intent_stage.candidates) == 1
+    assert sum(s.kept for s in step.task_stage.candidates) == CONFIG.type1_remaining_tasks
+    assert not step.intent_stage.asked and not step.task_stage.asked
+    assert np.isfinite([s.score for s in step.task_stage.candidates]).all()
