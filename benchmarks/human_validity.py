@@ -24,14 +24,19 @@ its target receptacle (as the person and a perfect robot would leave it).
 
 from __future__ import annotations
 
-import argparse
-import dataclasses
-import os
 import sys
-import time
 from pathlib import Path
 
-import numpy as np
+# run as a script, sys.path[0] is benchmarks/: keep its modules from shadowing the stdlib
+if sys.path and Path(sys.path[0]).resolve() == Path(__file__).resolve().parent:
+    sys.path.pop(0)
+
+import argparse  # noqa: E402
+import dataclasses  # noqa: E402
+import os  # noqa: E402
+import time  # noqa: E402
+
+import numpy as np  # noqa: E402
 
 os.environ.setdefault("HF_HUB_OFFLINE", "1")
 os.environ.setdefault("TRANSFORMERS_OFFLINE", "1")

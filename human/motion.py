@@ -383,7 +383,7 @@ def clip_for_task(
     tables for seated motions, standing otherwise), set the object down there.
     """
     cfg = config or MotionConfig()
-    rng = np.random.default_rng([int(seed), 7])
+    rng = np.random.default_rng([int(seed) % 2**64, 7])
     obj = catalog.object(task.object_id)
     source = catalog.receptacle(obj.receptacle)
     target = catalog.receptacle(task.receptacle)

@@ -159,7 +159,7 @@ class SimulatedHuman:
         vocabulary: Vocabulary | None = None,
     ) -> None:
         self.profile = profile
-        self.seed = int(seed)
+        self.seed = int(seed) % 2**64  # SeedSequence entries must be non-negative
         self.use_memory = memory
         self.config = config or HumanConfig()
         self.vocab = vocabulary or load_vocabulary()

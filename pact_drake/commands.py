@@ -67,6 +67,9 @@ def add_run_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--resume", action="store_true",
                    help="continue the run in --out from its last checkpoint")
     p.add_argument("--no-report", action="store_true", help="skip the figures")
+    from pact_drake.episode_logger import add_logging_arguments
+
+    add_logging_arguments(p)
 
 
 def default_run_dir(scenario) -> Path:
@@ -77,6 +80,7 @@ def default_run_dir(scenario) -> Path:
 
 
 def handle_run(args: argparse.Namespace) -> int:
+    """Run one PACT episode (default: one physical Type 1 day with ASK-RL) into a run dir."""
     from pact_drake.episode import run_episode
     from pact_drake.report import make_report
     from pact_drake.run_dir import RunDir, RunDirError
@@ -97,8 +101,11 @@ def handle_run(args: argparse.Namespace) -> int:
         print(f"error: {out} already holds a run; pass --resume to continue it or a new --out",
               file=sys.stderr)
         return 2
+    from pact_drake.episode_logger import logging_from_args
+
     try:
-        result = run_episode(scenario, rd, progress=not args.no_progress, resume=args.resume)
+        result = run_episode(scenario, rd, progress=not args.no_progress, resume=args.resume,
+                             logger=logging_from_args(args))
     except RunDirError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
@@ -155,6 +162,7 @@ def add_benchmark_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def handle_benchmark(args: argparse.Namespace) -> int:
+    """Run the protocol (methods x settings x types x seeds) in parallel, then report."""
     from pact_drake.protocol import plan_protocol, protocol_steps, valid_methods
     from pact_drake.report import make_report
     from pact_drake.sweep import run_specs
@@ -201,6 +209,7 @@ def add_report_arguments(p: argparse.ArgumentParser) -> None:
 
 
 def handle_report(args: argparse.Namespace) -> int:
+    """Write the paper's figures and summary tables for run or sweep directories."""
     from pact_drake.report import make_report
     from pact_drake.run_dir import RunDirError
 

@@ -21,6 +21,8 @@ Written into the run directory:
 from __future__ import annotations
 
 import dataclasses
+import functools
+import time
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -79,6 +81,24 @@ class LoggingConfig:
         return self.meshcat or self.record != "none"
 
 
+def _timed(method):
+    """Add the wall time of an outermost logger call to ``self._busy_s``."""
+
+    @functools.wraps(method)
+    def wrapper(self, *args, **kwargs):
+        if self._timing_depth:
+            return method(self, *args, **kwargs)
+        self._timing_depth += 1
+        started = time.perf_counter()
+        try:
+            return method(self, *args, **kwargs)
+        finally:
+            self._timing_depth -= 1
+            self._busy_s += time.perf_counter() - started
+
+    return wrapper
+
+
 def _step_header(index: int, day: int, hour: int) -> dict[str, int]:
     return {"step": int(index), "day": int(day), "hour": int(hour)}
 
@@ -88,6 +108,8 @@ class EpisodeLogger:
 
     def __init__(self, run_dir: str | Path, config: LoggingConfig | None = None, *,
                  scenario: Any = None, meshcat: Any = None) -> None:
+        self._busy_s = 0.0
+        self._timing_depth = 0
         self.run_dir = Path(run_dir)
         self.config = config or LoggingConfig()
         mc = self.config.mcap_config
@@ -112,6 +134,11 @@ class EpisodeLogger:
         self._recording: str | None = None  # label of the recording in progress
         self.recordings: list[Path] = []
         self.closed = False
+
+    @property
+    def busy_s(self) -> float:
+        """Wall time spent logging so far (hooks and the streaming system)."""
+        return self._busy_s + (self.system.busy_s if self.system is not None else 0.0)
 
     # --- files ------------------------------------------------------------
     def _free_mcap_path(self) -> Path:
@@ -161,6 +188,7 @@ class EpisodeLogger:
                                       load_fetch_spec().joint_names, self.clock,
                                       self.config.mcap_config, animator=animator, log=self.log)
 
+    @_timed
     def on_station(self, station) -> None:
         """A station was built (or rebuilt for another scene): log its geometry, listen to
         its trajectories."""
@@ -199,6 +227,7 @@ class EpisodeLogger:
             self.system.write(self.system.GetMyContextFromRoot(st.context), static=True)
 
     # --- steps ------------------------------------------------------------
+    @_timed
     def on_step_start(self, index: int, day: int, hour: int) -> None:
         """Anchor the clock at (day, hour), start the step's (or day's) recording."""
         t = self._station_time()
@@ -206,6 +235,8 @@ class EpisodeLogger:
         self._step = _step_header(index, day, hour)
         self._written = set()
         self._plans_in_step = 0
+        if self.system is not None:
+            self.system.active = True
         if self.log is not None:
             self.log.write_json(Topics.STEP, {**self._step, "event": "start"}, self._now_ns())
         self._write_scene()
@@ -222,6 +253,7 @@ class EpisodeLogger:
 
             clear_plans(self.meshcat)
 
+    @_timed
     def on_event(self, topic: str, payload: Any) -> None:
         """Log one of the step's events now (``topic``: a short name or a full topic).
 
@@ -241,6 +273,7 @@ class EpisodeLogger:
         self.on_plan(f"step{step:04d}_traj{self._plans_in_step:02d}", trajectory,
                      start_time=start_time)
 
+    @_timed
     def on_plan(self, name: str, trajectory, *, start_time: float | None = None,
                 path=None, frames: dict | None = None, kind: str = "fetch") -> None:
         """Log a timed Fetch trajectory (rows = the Fetch's q): its grasp-frame trace, base
@@ -286,6 +319,7 @@ class EpisodeLogger:
         if self.meshcat is not None and self.config.draw_plans:
             draw_plan(self.meshcat, trace)
 
+    @_timed
     def on_step_end(self, record: StepRecord) -> None:
         """Log the record's events not yet logged, the step's end; flush the MCAP chunk."""
         if self._step is None:
@@ -338,6 +372,7 @@ class EpisodeLogger:
         self.recordings.append(path)
         self._recording = None
 
+    @_timed
     def close(self) -> None:
         """Export the open recording, write the MCAP summary; idempotent."""
         if self.closed:
@@ -379,5 +414,30 @@ __all__ = [
     "EVENT_TOPICS",
     "EpisodeLogger",
     "LoggingConfig",
+    "add_logging_arguments",
     "logging_config",
+    "logging_from_args",
 ]
+
+
+def add_logging_arguments(p) -> None:
+    """``run`` flags for logging: --no-mcap, --meshcat, --record step|day, --tf-rate."""
+    p.add_argument("--no-mcap", action="store_true", help="do not write episode.mcap")
+    p.add_argument("--meshcat", action="store_true",
+                   help="show the episode live in Meshcat (prints its URL)")
+    p.add_argument("--record", choices=RECORD_MODES, default="none",
+                   help="standalone Meshcat HTML recordings per step or per day "
+                        "(<run dir>/meshcat)")
+    p.add_argument("--tf-rate", type=float, default=10.0, dest="tf_rate",
+                   help="simulated-time rate (Hz) of /tf and /joint_states (default 10)")
+
+
+def logging_from_args(args) -> LoggingConfig:
+    """The LoggingConfig of the flags added by :func:`add_logging_arguments`."""
+    rate = float(getattr(args, "tf_rate", 10.0))
+    if rate <= 0:
+        raise ValueError(f"--tf-rate must be > 0, got {rate}")
+    return logging_config(mcap=not getattr(args, "no_mcap", False),
+                          meshcat=bool(getattr(args, "meshcat", False)),
+                          record=getattr(args, "record", "none") or "none",
+                          tf_period_s=1.0 / rate, joint_period_s=1.0 / rate)

@@ -33,7 +33,6 @@ from typing import Any
 from foxglove_schemas_protobuf.Color_pb2 import Color
 from foxglove_schemas_protobuf.CubePrimitive_pb2 import CubePrimitive
 from foxglove_schemas_protobuf.CylinderPrimitive_pb2 import CylinderPrimitive
-from foxglove_schemas_protobuf.FrameTransform_pb2 import FrameTransform
 from foxglove_schemas_protobuf.FrameTransforms_pb2 import FrameTransforms
 from foxglove_schemas_protobuf.JointState_pb2 import JointState
 from foxglove_schemas_protobuf.JointStates_pb2 import JointStates
@@ -170,13 +169,23 @@ def _color(rgba: Sequence[float]) -> Color:
 def frame_transforms(poses: Mapping[str, Pose], log_time_ns: int,
                      parent: str = WORLD_FRAME) -> FrameTransforms:
     """One ``foxglove.FrameTransforms`` with the pose of every child frame in ``parent``."""
-    ts = timestamp(log_time_ns)
+    return frame_transforms_arrays(list(poses), [p for p, _ in poses.values()],
+                                   [q for _, q in poses.values()], log_time_ns, parent)
+
+
+def frame_transforms_arrays(children: Sequence[str], translations, quaternions_wxyz,
+                            log_time_ns: int, parent: str = WORLD_FRAME) -> FrameTransforms:
+    """Same as :func:`frame_transforms` from (n, 3) translations and (n, 4) quaternions."""
+    seconds, nanos = divmod(int(log_time_ns), NS_PER_S)
     msg = FrameTransforms()
-    for child, ((x, y, z), (w, qx, qy, qz)) in poses.items():
-        msg.transforms.append(FrameTransform(
-            timestamp=ts, parent_frame_id=parent, child_frame_id=child,
-            translation=Vector3(x=float(x), y=float(y), z=float(z)),
-            rotation=Quaternion(x=float(qx), y=float(qy), z=float(qz), w=float(w))))
+    for child, (x, y, z), (w, qx, qy, qz) in zip(children, translations, quaternions_wxyz,
+                                                 strict=True):
+        tf = msg.transforms.add()  # field by field: much faster than nested constructors
+        tf.timestamp.seconds, tf.timestamp.nanos = seconds, nanos
+        tf.parent_frame_id, tf.child_frame_id = parent, child
+        tr, rot = tf.translation, tf.rotation
+        tr.x, tr.y, tr.z = float(x), float(y), float(z)
+        rot.x, rot.y, rot.z, rot.w = float(qx), float(qy), float(qz), float(w)
     return msg
 
 
@@ -450,6 +459,7 @@ __all__ = [
     "SimClock",
     "Topics",
     "frame_transforms",
+    "frame_transforms_arrays",
     "joint_states",
     "line_entity",
     "package_versions",

@@ -16,6 +16,7 @@ frame-locked ``foxglove.SceneEntity`` messages for ``/scene``.
 
 from __future__ import annotations
 
+import time
 from collections.abc import Callable, Mapping
 
 import numpy as np
@@ -45,6 +46,7 @@ from pact_drake.mcap_log import (
     SimClock,
     Topics,
     frame_transforms,
+    frame_transforms_arrays,
     joint_states,
     scene_entity,
 )
@@ -59,6 +61,21 @@ def pose_of(X: RigidTransform) -> Pose:
     """(translation, quaternion wxyz) of a RigidTransform."""
     q = X.rotation().ToQuaternion()
     return tuple(X.translation()), (q.w(), q.x(), q.y(), q.z())
+
+
+def poses_of(Xs) -> tuple[np.ndarray, np.ndarray]:
+    """(n, 3) translations and (n, 4) wxyz quaternions of RigidTransforms, vectorised."""
+    if not len(Xs):
+        return np.zeros((0, 3)), np.zeros((0, 4))
+    A = np.array([X.GetAsMatrix34() for X in Xs])
+    R = A[:, :, :3]
+    d0, d1, d2 = R[:, 0, 0], R[:, 1, 1], R[:, 2, 2]
+    w = np.sqrt(np.maximum(0.0, 1 + d0 + d1 + d2)) / 2
+    x = np.copysign(np.sqrt(np.maximum(0.0, 1 + d0 - d1 - d2)) / 2, R[:, 2, 1] - R[:, 1, 2])
+    y = np.copysign(np.sqrt(np.maximum(0.0, 1 - d0 + d1 - d2)) / 2, R[:, 0, 2] - R[:, 2, 0])
+    z = np.copysign(np.sqrt(np.maximum(0.0, 1 - d0 - d1 + d2)) / 2, R[:, 1, 0] - R[:, 0, 1])
+    q = np.column_stack([w, x, y, z])
+    return A[:, :, 3], q / np.linalg.norm(q, axis=1, keepdims=True)
 
 
 def body_frame_name(plant: MultibodyPlant, body: Body) -> str:
@@ -163,7 +180,8 @@ class McapStreamSystem(LeafSystem):
 
     Input ports: ``body_poses`` (the plant's, a list of RigidTransform by BodyIndex),
     ``fetch_state`` ([q; v] of the Fetch), ``person_pose`` (18-vector, optional to
-    connect). Nothing is written while ``active`` is False or no log is attached.
+    connect). Nothing is written while ``active`` is False (the default, until the
+    logger's first step anchors the clock) or no log is attached.
     """
 
     def __init__(self, plant: MultibodyPlant, fetch: ModelInstanceIndex,
@@ -175,7 +193,7 @@ class McapStreamSystem(LeafSystem):
         self.config = config or McapConfig()
         self.clock = clock
         self.log = log
-        self.active = True
+        self.active = False  # the episode logger switches it on at its first step
         self._person_links = person_links
         self._joint_names = tuple(fetch_joint_names)
         self._nq = plant.num_positions(fetch)
@@ -194,6 +212,7 @@ class McapStreamSystem(LeafSystem):
         self._tf_ticks = max(1, int(round(self.config.tf_period_s / self._period())))
         self._joint_ticks = max(1, int(round(self.config.joint_period_s / self._period())))
         self._tick = 0
+        self.busy_s = 0.0  # wall time spent writing (for the overhead benchmark)
         self.DeclarePeriodicPublishEvent(self._period(), 0.0, self._on_publish)
 
     def _period(self) -> float:
@@ -202,10 +221,12 @@ class McapStreamSystem(LeafSystem):
     # --- what one tick writes ------------------------------------------------
     def _on_publish(self, context: Context) -> EventStatus:
         if self.active and self.log is not None and not self.log.closed:
+            started = time.perf_counter()
             tick = self._tick
             self.write(context, tf=tick % self._tf_ticks == 0,
                        joints=tick % self._joint_ticks == 0)
             self._tick += 1
+            self.busy_s += time.perf_counter() - started
         return EventStatus.Succeeded()
 
     def write(self, context: Context, *, tf: bool = True, joints: bool = True,
@@ -217,11 +238,14 @@ class McapStreamSystem(LeafSystem):
             person = self.get_input_port(2).Eval(context)
         if tf or static:
             X = self.get_input_port(0).Eval(context)
-            poses = {name: pose_of(X[i]) for i, name in self._moving}
+            names = [name for _, name in self._moving]
+            transforms = [X[i] for i, _ in self._moving]
             if person is not None and self._person_links is not None:
                 for link, X_WL in self._person_links(np.asarray(person)).items():
-                    poses[person_frame_name(link)] = pose_of(X_WL)
-            self.log.write_proto(Topics.TF, frame_transforms(poses, t_ns), t_ns)
+                    names.append(person_frame_name(link))
+                    transforms.append(X_WL)
+            p, q = poses_of(transforms)
+            self.log.write_proto(Topics.TF, frame_transforms_arrays(names, p, q, t_ns), t_ns)
             if static and self._static:
                 fixed = {name: pose_of(X[i]) for i, name in self._static}
                 self.log.write_proto(Topics.TF_STATIC, frame_transforms(fixed, t_ns), t_ns)

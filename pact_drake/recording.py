@@ -272,13 +272,19 @@ def view_command(args: argparse.Namespace) -> int:
 
     scenario = load_scenario(rd.scenario_path)
     scene = records[0].get("scene") if records else None
-    try:
-        meshcat, n = replay_mcap(mcaps[-1], scenario, step=args.step, day=args.day,
-                                 html_out=args.html, scene=scene)
-    except ValueError as exc:
-        print(f"error: {exc}", file=sys.stderr)
+    # A resumed run has episode.mcap, episode_1.mcap, ...: the newest one holding it wins.
+    error = None
+    for mcap in reversed(mcaps):
+        try:
+            meshcat, n = replay_mcap(mcap, scenario, step=args.step, day=args.day,
+                                     html_out=args.html, scene=scene)
+            break
+        except ValueError as exc:
+            error = exc
+    else:
+        print(f"error: {error}", file=sys.stderr)
         return 2
-    print(f"replayed {n} frames from {mcaps[-1]}")
+    print(f"replayed {n} frames from {mcap}")
     if args.html:
         print(f"wrote {args.html}")
     if args.live:

@@ -3,6 +3,7 @@
 Diagram (``build_station``)::
 
     FetchCommandSource --desired_state--> MultibodyPlant (discrete, SAP, PD actuators)
+    GravityCompensation --spatial_forces--> MultibodyPlant (carries sleeping objects)
     HumanAnimator --geometry_pose--> SceneGraph <--> MultibodyPlant
     SceneGraph --> MeshcatVisualizer (when asked)
 
@@ -10,7 +11,17 @@ The plant holds the Fetch (model instance ``fetch``), the scene welded to the wo
 (``scene``) and the movable objects as free bodies (``objects``, body name = object
 id). The Fetch is position-controlled by the plant's built-in PD actuators; its
 command (hold a configuration or follow a trajectory) can be swapped at any time.
-The person is kinematic: a SceneGraph geometry source animated from MotionClips.
+The person is kinematic: a SceneGraph geometry source animated from MotionClips;
+its geometry is filtered out of the plant's contact (the plant cannot take contact
+with foreign geometry) but :meth:`Station.person_fetch_distance` measures it.
+
+Sleeping objects (``station.sleep_resting_objects``, on by default): resting objects
+farther than ``wake_radius`` from the robot's gripper/wrist/elbow and the person's
+hands have their contacts filtered and their weight carried, so they stay exactly
+still at almost no cost; :mod:`pact_drake.object_sleep`. Sleep is decided in
+:meth:`Station.advance` / :meth:`Station.advance_to` / :meth:`Station.play_clip`:
+always advance through those (or call :meth:`Station.wake_all` before stepping
+``station.simulator`` yourself, e.g. after restoring a saved state).
 
 Exported diagram ports: ``fetch_state`` (plant state of the Fetch [q; v]),
 ``fetch_desired_state`` (actuator-ordered [q_d; v_d]), ``fetch_desired_positions``
@@ -444,12 +455,12 @@ class Station:
         ``place_time`` it is set down with its bottom at ``place_position``, yaw
         ``place_yaw``; after the clip, physics settles it for ``settle_seconds``.
         """
-        t_start = self.context.get_time()
-        self.animator.play(self.animator_context(), clip, t_start)
-        self.simulator.set_target_realtime_rate(1.0 if realtime else 0.0)
         carried = clip.object_id
         if carried is not None:
             self.object_body(carried)  # fail early on unknown ids
+        t_start = self.context.get_time()
+        self.animator.play(self.animator_context(), clip, t_start)
+        self.simulator.set_target_realtime_rate(1.0 if realtime else 0.0)
         clip0 = clip.times[0]
         t_end = t_start + clip.duration
         placed = False

@@ -33,9 +33,14 @@ from pydrake.geometry import (
     Shape,
     Sphere,
 )
-from pydrake.math import RigidTransform
+from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.multibody.plant import CoulombFriction, MultibodyPlant
-from pydrake.multibody.tree import ModelInstanceIndex, QuaternionFloatingJoint, SpatialInertia
+from pydrake.multibody.tree import (
+    ModelInstanceIndex,
+    PrismaticJoint,
+    QuaternionFloatingJoint,
+    SpatialInertia,
+)
 from pydrake.planning import RobotDiagramBuilder, SceneGraphCollisionChecker
 
 from models import model_path
@@ -54,6 +59,7 @@ HAND_BODIES = (
 )
 GRASP_FRAME = "grasp_frame"
 _FAR_AWAY = RigidTransform([1000.0, 1000.0, -1000.0])
+PARKED = -1000.0  # proxy joint value that parks a held-object proxy out of the world
 
 # scene builder signature: add_scene(plant, catalog, kinds) -> handles
 SceneFn = Callable[[MultibodyPlant, SceneCatalog, dict[str, ObjectKind]], object]
@@ -81,9 +87,29 @@ class Held:
 
 
 def default_scene_fn() -> SceneFn:
-    from pact_drake.scene_builder import add_scene
+    """The station's scene builder for the static scene, plus lean objects.
 
-    return add_scene
+    Objects get one collision geometry each (their true shape, no flush contact
+    spheres): the planning plant updates every geometry pose on every check.
+    """
+    from pact_drake.catalog import resting_pose
+    from pact_drake.scene_builder import add_scene, object_inertia
+
+    def build(plant, catalog, kinds):
+        handles = add_scene(plant, catalog, kinds, with_objects=False)
+        for obj in catalog.objects:
+            kind = kinds[obj.kind]
+            body = plant.AddRigidBody(obj.id, handles.objects_model, object_inertia(kind))
+            plant.RegisterCollisionGeometry(
+                body, RigidTransform(), object_shape(kind), f"{obj.id}_collision", CoulombFriction()
+            )
+            p_WO, yaw = resting_pose(catalog, kinds, obj.id)
+            plant.SetDefaultFloatingBaseBodyPose(
+                body, RigidTransform(RotationMatrix.MakeZRotation(yaw), p_WO)
+            )
+        return handles
+
+    return build
 
 
 def add_robot_and_person(plant: MultibodyPlant, *, with_human: bool) -> None:
@@ -125,18 +151,30 @@ def _single_dof_joint_names(plant: MultibodyPlant, fetch: ModelInstanceIndex) ->
     return [j.name() for j in joints if j.num_positions() == 1]
 
 
+def _add_held_carrier(plant: MultibodyPlant, fetch: ModelInstanceIndex):
+    """A massless carrier on a floating joint from the gripper link (the grasp X_GO)."""
+    body = plant.AddRigidBody("held_carrier", fetch, SpatialInertia.SolidSphereWithMass(0.01, 0.01))
+    gripper = plant.GetBodyByName(GRIPPER_BODY, fetch)
+    return plant.AddJoint(
+        QuaternionFloatingJoint("held_carrier_joint", gripper.body_frame(), body.body_frame())
+    )
+
+
 def _add_held_proxy(plant: MultibodyPlant, fetch: ModelInstanceIndex, kind: ObjectKind):
-    """A robot body with ``kind``'s shape on a floating joint from the gripper link."""
+    """A robot body with ``kind``'s shape on a prismatic joint from the carrier: at 0 it
+    sits at the carrier (held), far along z it is parked out of the world."""
     body = plant.AddRigidBody(
         f"held_{kind.kind}", fetch, SpatialInertia.SolidSphereWithMass(0.1, 0.01)
     )
     plant.RegisterCollisionGeometry(
         body, RigidTransform(), object_shape(kind), f"held_{kind.kind}", CoulombFriction()
     )
-    gripper = plant.GetBodyByName(GRIPPER_BODY, fetch)
-    return plant.AddJoint(
-        QuaternionFloatingJoint(f"held_{kind.kind}_joint", gripper.body_frame(), body.body_frame())
+    carrier = plant.GetBodyByName("held_carrier", fetch)
+    joint = PrismaticJoint(
+        f"held_{kind.kind}_joint", carrier.body_frame(), body.body_frame(), [0.0, 0.0, 1.0]
     )
+    joint.set_position_limits([-1e6], [1e6])
+    return plant.AddJoint(joint)
 
 
 def _exclude_environment_pairs(
@@ -187,6 +225,7 @@ class PlanningWorld:
             plant.GetJointByName(name, fetch) for name in _single_dof_joint_names(plant, fetch)
         ]
         used_kinds = sorted({o.kind for o in catalog.objects if o.kind in kinds})
+        _add_held_carrier(plant, fetch)
         self._proxies = {k: _add_held_proxy(plant, fetch, kinds[k]) for k in used_kinds}
         plant.Finalize()
         _exclude_environment_pairs(builder.scene_graph(), plant, fetch)
@@ -222,8 +261,9 @@ class PlanningWorld:
                     self.checker.SetCollisionFilteredBetween(proxy, other, True)
         self._context = self.diagram.CreateDefaultContext()
         self._plant_context = self.plant.GetMyMutableContextFromRoot(self._context)
+        self._carrier = self.plant.GetJointByName("held_carrier_joint", fetch)
         for joint in self._proxies.values():
-            joint.SetPose(self._plant_context, _FAR_AWAY)
+            joint.set_translation(self._plant_context, PARKED)
         self.q_full = self.plant.GetPositions(self._plant_context).copy()
         self.fetch_slice = np.array([j.position_start() for j in self._fetch_joints], dtype=int)
         self.held: Held | None = None
@@ -241,24 +281,19 @@ class PlanningWorld:
         return self.plant.GetBodyByName(object_id)
 
     def sync_from(self, plant: MultibodyPlant, plant_context) -> None:
-        """Copy every model instance's positions from a plant built the same way."""
-        for i in range(self.plant.num_model_instances()):
-            instance = ModelInstanceIndex(i)
-            name = self.plant.GetModelInstanceName(instance)
-            if not plant.HasModelInstanceNamed(name):
+        """Copy the Fetch's positions and every object's pose from the station's plant."""
+        fetch = plant.GetModelInstanceByName(FETCH_INSTANCE)
+        self.q_full[self.fetch_slice] = plant.GetPositions(plant_context, fetch)
+        self.plant.SetPositions(self._plant_context, self.q_full)
+        for obj in self.catalog.objects:
+            if not plant.HasBodyNamed(obj.id):
                 continue
-            if self.plant.num_positions(instance) == 0 or instance == self.fetch:
+            X_WO = plant.EvalBodyPoseInWorld(plant_context, plant.GetBodyByName(obj.id))
+            if obj.id in self._hidden:
+                self._hidden[obj.id] = X_WO
                 continue
-            other = plant.GetModelInstanceByName(name)
-            q = plant.GetPositions(plant_context, other)
-            self.plant.SetPositions(self._plant_context, instance, q)
+            self.plant.SetFreeBodyPose(self._plant_context, self.object_body(obj.id), X_WO)
         self.q_full = self.plant.GetPositions(self._plant_context).copy()
-        if plant.HasModelInstanceNamed(FETCH_INSTANCE):
-            q_fetch = plant.GetPositions(
-                plant_context, plant.GetModelInstanceByName(FETCH_INSTANCE)
-            )
-            self.q_full[self.fetch_slice] = q_fetch
-        self._rehide()
 
     def set_object_pose(self, object_id: str, X_WO: RigidTransform) -> None:
         body = self.object_body(object_id)
@@ -271,10 +306,6 @@ class PlanningWorld:
             return self._hidden[object_id]
         self.plant.SetPositions(self._plant_context, self.q_full)
         return self.plant.EvalBodyPoseInWorld(self._plant_context, self.object_body(object_id))
-
-    def _rehide(self) -> None:
-        for object_id in self._hidden:
-            self.set_object_pose(object_id, _FAR_AWAY)
 
     @contextlib.contextmanager
     def without_object(self, object_id: str) -> Iterator[None]:
@@ -306,9 +337,13 @@ class PlanningWorld:
         self._set_proxy(kind.kind, X_GripperO)
         self.held = Held(object_id, kind, X_GO)
 
-    def _set_proxy(self, kind: str, X_GripperO: RigidTransform) -> None:
+    def _set_proxy(self, kind: str, X_GripperO: RigidTransform | None) -> None:
         self.plant.SetPositions(self._plant_context, self.q_full)
-        self._proxies[kind].SetPose(self._plant_context, X_GripperO)
+        if X_GripperO is None:
+            self._proxies[kind].set_translation(self._plant_context, PARKED)
+        else:
+            self._carrier.SetPose(self._plant_context, X_GripperO)
+            self._proxies[kind].set_translation(self._plant_context, 0.0)
         self.q_full = self.plant.GetPositions(self._plant_context).copy()
 
     @contextlib.contextmanager
@@ -346,7 +381,7 @@ class PlanningWorld:
         """Release the held object at ``X_WO``."""
         if self.held is None:
             return
-        self._set_proxy(self.held.kind.kind, _FAR_AWAY)
+        self._set_proxy(self.held.kind.kind, None)
         self._hidden.pop(self.held.object_id, None)
         self.set_object_pose(self.held.object_id, X_WO)
         self.held = None

@@ -177,7 +177,10 @@ class AskEnv(gym.Env):
 
     @classmethod
     def from_records(
-        cls, records: Sequence[tuple[np.ndarray, bool]], c_ask: float = 0.3, episode_length: int = 12
+        cls,
+        records: Sequence[tuple[np.ndarray, bool]],
+        c_ask: float = 0.3,
+        episode_length: int = 12,
     ) -> AskEnv:
         """From recorded ``(ask_features(ctx), needed)`` pairs."""
         return cls(list(records), c_ask=c_ask, episode_length=episode_length)

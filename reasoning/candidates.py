@@ -12,9 +12,12 @@ receptacle) for the REMAINING tasks (the observed first task is done and its
 object is excluded). Type 2: helpful objects to bring for the remaining
 activities. The top N_T by prior become candidates.
 
-Each candidate has a feature row for the learned scorer: its embedding, its
-products with the context (and intent) embeddings, structured features, and
-the time features. Every row is checked for NaN at its source.
+Each candidate has a feature row for the learned scorer. Intents: the
+intent's embedding, its product with the context embedding, structured
+features and the time features. Tasks: the task text's embedding (object
+identity, for the person's preferences), structured features (similarities,
+slot structure, placement, history vote, prior) and the time features.
+Every row is checked for NaN at its source.
 """
 
 from __future__ import annotations
@@ -47,8 +50,9 @@ TASK_STRUCT = (
     "history_vote", "same_category", "prior", "rank",
 )  # fmt: skip
 INTENT_ROW_DIM = 2 * EMBEDDING_DIM + len(INTENT_STRUCT) + N_TIME_FEATURES
-TASK_ROW_DIM = 3 * EMBEDDING_DIM + len(TASK_STRUCT) + N_TIME_FEATURES
-TASK_PRIOR_COLUMN = 3 * EMBEDDING_DIM + TASK_STRUCT.index("prior")
+INTENT_PRIOR_COLUMN = 2 * EMBEDDING_DIM + INTENT_STRUCT.index("prior")
+TASK_ROW_DIM = EMBEDDING_DIM + len(TASK_STRUCT) + N_TIME_FEATURES
+TASK_PRIOR_COLUMN = EMBEDDING_DIM + TASK_STRUCT.index("prior")
 
 
 @dataclass
@@ -347,12 +351,10 @@ def task_rows(
     seen_obj_id = observation.moved_object or observation.held_object
     seen_cat = catalog.object(seen_obj_id).category if seen_obj_id else None
     struct = np.zeros((n, len(TASK_STRUCT)))
-    ie_rows = np.zeros((n, EMBEDDING_DIM), dtype=np.float32)
     for j, opt in enumerate(options):
         t = opt.task
         ii = min(opt.intent_index, len(intent_embs) - 1)
         ie = intent_embs[ii]
-        ie_rows[j] = ie
         target = catalog.receptacle(t.receptacle)
         obj_xy = _xy(catalog, t.source) if t.source else None
         d = math.dist(obj_xy, person) if obj_xy else 10.0
@@ -382,8 +384,7 @@ def task_rows(
     struct[:, 12] = prob
     struct[:, 13] = rank
     rows = np.concatenate(
-        [task_embs, task_embs * ctx.embedding, task_embs * ie_rows, struct,
-         np.tile(ctx.time_features, (n, 1))], axis=1).astype(np.float32)
+        [task_embs, struct, np.tile(ctx.time_features, (n, 1))], axis=1).astype(np.float32)
     check_finite(rows, "task features")
     return logits, prob, rows
 

@@ -29,6 +29,9 @@ class RobotConfig:
     """An intent candidate is kept if its score is at least this (top-1 always kept)."""
     task_keep_threshold: float = 0.4
     """A task candidate is kept if its score is at least this (top-1 always kept)."""
+    intent_keep_ratio: float = 0.8
+    """A second intent is kept only if it scores at least this fraction of the best
+    (the judge wants every kept intent right: conflicting intents are an error)."""
     max_kept_intents: int = 3
     """At most this many intents survive the filter (the task head grounds each)."""
     max_kept_tasks: int = 6

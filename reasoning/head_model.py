@@ -3,9 +3,12 @@
 Rows are built by :mod:`reasoning.candidates` from MiniLM embeddings and
 structured features. The model starts untrained; each night it is retrained
 from scratch on all labelled rows since day 0 (as COOPERA retrains its
-adapter), with positives up-weighted to balance the classes. Its probability
-is mixed with the candidate prior: score = (1 - w) prior + w P(yes), with
-w = n / (n + pseudo_count) so the prior dominates while data is scarce.
+adapter). Its probability is mixed with the candidate prior: score = (1 - w) prior + w P(yes). The
+weight w is fitted each night on a held-out fifth of the rows (the w of a
+grid that minimises held-out log loss; w = n / (n + pseudo_count) while
+there are fewer than 40 rows), so the prior keeps its say until the
+learned model beats it. Plain BCE keeps P(yes) calibrated for the
+threshold filter.
 """
 
 from __future__ import annotations
@@ -56,14 +59,17 @@ class HeadHyper:
 class LearnedScorer:
     """An MLP plus its growing buffer of labelled rows."""
 
-    def __init__(self, name: str, input_dim: int, hyper: HeadHyper, seed: int) -> None:
+    def __init__(self, name: str, input_dim: int, hyper: HeadHyper, seed: int,
+                 prior_column: int | None = None) -> None:
         self.name = name
         self.input_dim = input_dim
         self.hyper = hyper
         self.seed = seed
+        self.prior_column = prior_column  # where each row carries its prior score
         self.rows: list[np.ndarray] = []
         self.labels: list[float] = []
         self.trained_on = 0  # rows the current weights were fitted on
+        self.weight = 0.0  # the fitted mixing weight w
         self.model = self._fresh_model(0)
 
     def _fresh_model(self, round_index: int) -> ScoringMLP:
@@ -73,10 +79,32 @@ class LearnedScorer:
 
     @property
     def learned_weight(self) -> float:
-        n = self.trained_on
-        if n == 0:
-            return 0.0
+        return self.weight if self.trained_on else 0.0
+
+    def _count_weight(self, n: int) -> float:
         return min(self.hyper.max_learned_weight, n / (n + self.hyper.pseudo_count))
+
+    def _holdout_weight(self, x: torch.Tensor, y: torch.Tensor, round_index: int
+                        ) -> tuple[float, float]:
+        """Mixing weight w that minimises held-out log loss (20 % of rows), capped."""
+        n = len(y)
+        perm = torch.randperm(n, generator=torch.Generator().manual_seed(
+            self.seed * 31 + round_index))
+        hold, fit = perm[: n // 5], perm[n // 5:]
+        if y[fit].sum() == 0 or y[fit].sum() == len(fit) or len(hold) == 0:
+            return self._count_weight(n), float("nan")
+        model, *_ = self._fit(x[fit], y[fit], round_index, salt=17)
+        with torch.no_grad():
+            p = torch.sigmoid(model(x[hold])).double().numpy()
+        p0 = x[hold, self.prior_column].double().numpy()
+        t = y[hold].double().numpy()
+        best_w, best_loss = 0.0, float("inf")
+        for w in np.linspace(0.0, self.hyper.max_learned_weight, 9):
+            q = np.clip((1 - w) * p0 + w * p, 0.02, 0.98)
+            loss = float(-np.mean(t * np.log(q) + (1 - t) * np.log(1 - q)))
+            if loss < best_loss - 1e-9:
+                best_w, best_loss = float(w), loss
+        return best_w, best_loss
 
     def add(self, rows: np.ndarray, labels: np.ndarray) -> None:
         rows = np.asarray(rows, dtype=np.float32)
@@ -106,6 +134,37 @@ class LearnedScorer:
             return prior.astype(np.float64)
         return (1.0 - w) * prior + w * self.probabilities(rows)
 
+    def _fit(self, x: torch.Tensor, y: torch.Tensor, round_index: int, salt: int
+             ) -> tuple[ScoringMLP, float, float, int]:
+        """Minibatch AdamW on (x, y) from a seeded fresh model; plain (calibrated) BCE."""
+        n = len(y)
+        epochs = int(min(self.hyper.epochs, max(self.hyper.min_epochs,
+                                                self.hyper.row_passes // max(n, 1))))
+        with torch.random.fork_rng(devices=[]):
+            torch.manual_seed(self.seed * 1000 + round_index * 10 + salt)
+            model = ScoringMLP(self.input_dim, self.hyper.hidden, self.hyper.dropout)
+            optim = torch.optim.AdamW(model.parameters(), lr=self.hyper.lr,
+                                      weight_decay=self.hyper.weight_decay)
+            loss_fn = nn.BCEWithLogitsLoss()
+            shuffle = torch.Generator().manual_seed(self.seed * 7919 + round_index * 10 + salt)
+            model.train()
+            first = last = float("nan")
+            for epoch in range(epochs):
+                order = torch.randperm(n, generator=shuffle)
+                total = 0.0
+                for start in range(0, n, self.hyper.batch_size):
+                    idx = order[start:start + self.hyper.batch_size]
+                    optim.zero_grad()
+                    loss = loss_fn(model(x[idx]), y[idx])
+                    loss.backward()
+                    optim.step()
+                    total += float(loss.detach()) * len(idx)
+                if epoch == 0:
+                    first = total / n
+                last = total / n
+        model.eval()
+        return model, first, last, epochs
+
     def train(self, round_index: int) -> dict[str, float]:
         """Retrain from scratch on every row so far; returns loss and size."""
         t0 = time.perf_counter()
@@ -118,43 +177,25 @@ class LearnedScorer:
             return stats
         x = torch.from_numpy(np.stack(self.rows).astype(np.float32))
         y = torch.tensor(self.labels, dtype=torch.float32)
-        n_pos = float(y.sum())
-        pos_weight = torch.tensor((n - n_pos) / max(n_pos, 1.0))
-        epochs = int(min(self.hyper.epochs, max(self.hyper.min_epochs,
-                                                self.hyper.row_passes // n)))
         threads = torch.get_num_threads()
         torch.set_num_threads(1)  # tiny model: one thread is fastest and deterministic
         try:
-            with torch.random.fork_rng(devices=[]):
-                torch.manual_seed(self.seed * 1000 + round_index + 1)
-                model = ScoringMLP(self.input_dim, self.hyper.hidden, self.hyper.dropout)
-                optim = torch.optim.AdamW(model.parameters(), lr=self.hyper.lr,
-                                          weight_decay=self.hyper.weight_decay)
-                loss_fn = nn.BCEWithLogitsLoss(pos_weight=pos_weight)
-                shuffle = torch.Generator().manual_seed(self.seed * 7919 + round_index)
-                model.train()
-                first = last = float("nan")
-                for epoch in range(epochs):
-                    order = torch.randperm(n, generator=shuffle)
-                    total = 0.0
-                    for start in range(0, n, self.hyper.batch_size):
-                        idx = order[start:start + self.hyper.batch_size]
-                        optim.zero_grad()
-                        loss = loss_fn(model(x[idx]), y[idx])
-                        loss.backward()
-                        optim.step()
-                        total += float(loss.detach()) * len(idx)
-                    if epoch == 0:
-                        first = total / n
-                    last = total / n
+            holdout_loss = float("nan")
+            if self.prior_column is not None and n >= 40:
+                weight, holdout_loss = self._holdout_weight(x, y, round_index)
+            else:
+                weight = self._count_weight(n)
+            model, first, last, epochs = self._fit(x, y, round_index, salt=1)
         finally:
             torch.set_num_threads(threads)
+        self.weight = weight
         model.eval()
         with torch.no_grad():
             acc = float(((model(x) > 0).float() == y).float().mean())
         self.model = model
         self.trained_on = n
         stats.update({
+            f"{self.name}/holdout_loss": holdout_loss,
             f"{self.name}/trained": 1.0,
             f"{self.name}/loss_first": first,
             f"{self.name}/loss": last,
@@ -176,6 +217,7 @@ class LearnedScorer:
             "rows": torch.from_numpy(rows),
             "labels": torch.tensor(self.labels, dtype=torch.float32),
             "trained_on": self.trained_on,
+            "weight": self.weight,
         }
 
     def load_state_dict(self, state: dict) -> None:
@@ -199,3 +241,4 @@ class LearnedScorer:
         self.rows = list(rows)
         self.labels = [float(v) for v in state["labels"].tolist()]
         self.trained_on = int(state["trained_on"])
+        self.weight = float(state.get("weight", self._count_weight(self.trained_on)))

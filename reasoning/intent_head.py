@@ -12,6 +12,7 @@ import numpy as np
 from pact_drake.world import Intent, Observation, SceneCatalog, Scored
 
 from .candidates import (
+    INTENT_PRIOR_COLUMN,
     INTENT_ROW_DIM,
     CandidateSet,
     IntentEncoder,
@@ -25,15 +26,18 @@ from .state import Context
 from .vocabulary import IntentVocabulary
 
 
-def filter_kept(scores: np.ndarray, threshold: float, max_kept: int) -> np.ndarray:
-    """Boolean kept mask: score >= threshold, the best always, at most max_kept."""
+def filter_kept(scores: np.ndarray, threshold: float, max_kept: int,
+                ratio: float = 0.0) -> np.ndarray:
+    """Boolean kept mask: the best always; others if score >= threshold and
+    >= ratio x the best score; at most max_kept."""
     kept = np.zeros(len(scores), dtype=bool)
     if len(scores) == 0:
         return kept
     order = np.argsort(-scores, kind="stable")
     kept[order[0]] = True
+    floor = max(threshold, ratio * float(scores[order[0]]))
     for i in order[1:max_kept]:
-        kept[i] = scores[i] >= threshold
+        kept[i] = scores[i] >= floor
     return kept
 
 
@@ -55,7 +59,8 @@ class IntentHead:
                           config.dropout, config.prior_pseudo_count, config.max_learned_weight,
                           config.min_training_examples, config.batch_size,
                           config.train_row_passes, config.min_epochs)
-        self.scorer = LearnedScorer("intent_head", INTENT_ROW_DIM, hyper, seed)
+        self.scorer = LearnedScorer("intent_head", INTENT_ROW_DIM, hyper, seed,
+                                    prior_column=INTENT_PRIOR_COLUMN)
 
     @property
     def _weights(self) -> tuple[float, float, float]:
@@ -73,7 +78,7 @@ class IntentHead:
 
     def filter(self, scores: np.ndarray) -> np.ndarray:
         return filter_kept(scores, self.config.intent_keep_threshold,
-                           self.config.max_kept_intents)
+                           self.config.max_kept_intents, self.config.intent_keep_ratio)
 
     def __call__(self, ctx: Context, observation: Observation, catalog: SceneCatalog,
                  inputs: IntentInputs) -> tuple[CandidateSet, tuple[Scored, ...]]:

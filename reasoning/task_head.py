@@ -12,6 +12,7 @@ import numpy as np
 from pact_drake.world import CollaborationType, Intent, Observation, SceneCatalog, Scored, Task
 
 from .candidates import (
+    TASK_PRIOR_COLUMN,
     TASK_ROW_DIM,
     CandidateSet,
     IntentEncoder,
@@ -40,7 +41,8 @@ class TaskHead:
                           config.dropout, config.prior_pseudo_count, config.max_learned_weight,
                           config.min_training_examples, config.batch_size,
                           config.train_row_passes, config.min_epochs)
-        self.scorer = LearnedScorer("task_head", TASK_ROW_DIM, hyper, seed + 7919)
+        self.scorer = LearnedScorer("task_head", TASK_ROW_DIM, hyper, seed + 7919,
+                                    prior_column=TASK_PRIOR_COLUMN)
 
     def expected_remaining(self, observation: Observation) -> int:
         if observation.collaboration == CollaborationType.PICK_PLACE:

@@ -53,5 +53,10 @@ def hand_record(step: int = STEP, day: int = DAY):
 
     from step_records import hand_day
 
-    rec = hand_day()[1]  # an asked step
-    return dataclasses.replace(rec, step=step, day=day, hour=HOUR)
+    from pact_drake.world import Answer, Question
+
+    rec = hand_day()[1]  # a step that asked at both stages
+    intent_stage = dataclasses.replace(
+        rec.intent_stage, question=Question("intent", "Are you getting ready to cook?"),
+        answer=Answer("intent", "Yes, I am about to cook.", intent=rec.need.intent))
+    return dataclasses.replace(rec, step=step, day=day, hour=HOUR, intent_stage=intent_stage)

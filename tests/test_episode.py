@@ -223,7 +223,7 @@ def test_sweep_workers_match_serial(tmp_path):
     from pact_drake.protocol import plan_protocol
     from pact_drake.sweep import run_specs
 
-    specs = plan_protocol(["ASK-RL", "No-Ask"], ["same_person_same_scene"], [1], [0],
+    specs = plan_protocol(["ASK-RL"], ["same_person_same_scene"], [1], [0, 1],
                           days=1, steps_per_day=2, fidelity="none")
     serial = run_specs(specs, tmp_path / "serial", workers=1, progress=False)
     parallel = run_specs(specs, tmp_path / "parallel", workers=2, progress=False)

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from human_fixtures import small_catalog
 
-from human.grounding import TYPE1_TASKS, TYPE2_TASKS, is_reachable
+from human.grounding import TYPE1_TASKS, TYPE2_TASKS, SceneIndex, ground, is_reachable
 from human.profiles import load_profile, load_profiles
 from human.simulator import HOURS, GroundingFailure, SimulatedHuman
 from human.vocabulary import load_vocabulary
@@ -179,3 +179,14 @@ def test_memory_changes_behaviour_and_routine_shows(scenes):
     ids = [n.intent.id for n in a]
     hits = sum(x == with_mem.skeleton[h] for x, h in zip(ids, HOURS * 4, strict=True))
     assert hits > 0.5 * len(a)
+
+
+def test_same_intent_grounds_differently_in_different_scenes(scenes):
+    vocab = load_vocabulary()
+    spec = vocab.get("prepare_breakfast")
+    groundings = set()
+    for scene in scenes:
+        tasks = ground(spec, PP, SceneIndex(scene), np.random.default_rng(0))
+        assert tasks is not None
+        groundings.add(tuple((t.object_kind, scene.receptacle(t.receptacle).name) for t in tasks))
+    assert len(groundings) > 1

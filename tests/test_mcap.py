@@ -18,8 +18,8 @@ from foxglove_schemas_protobuf.SceneUpdate_pb2 import SceneUpdate
 from logging_fixtures import DAY, HOUR, STEP, hand_record, logged_step
 from mcap.exceptions import McapError
 from mcap.reader import make_reader
-from mcap.stream_reader import StreamReader
 from mcap.records import Message
+from mcap.stream_reader import StreamReader
 from mcap_protobuf.decoder import DecoderFactory
 
 from pact_drake.episode_logger import LoggingConfig
@@ -123,8 +123,8 @@ def test_every_topic_is_logged_with_simulated_time(logged):
                   Topics.INTENT_STAGE, Topics.TASK_STAGE, Topics.QUESTION, Topics.ANSWER,
                   Topics.ASSISTANCE, Topics.OUTCOME, Topics.FEEDBACK):
         assert counts[topic] >= 1, topic
-    # 10 Hz over the ~3.5 s simulated in the step.
-    assert 30 <= counts[Topics.TF] <= 40
+    # 10 Hz over the 2.5 s simulated in the step, plus one at the step's start.
+    assert abs(counts[Topics.TF] - (logged["end_time"] / 0.1 + 1)) <= 1.5
     step_start = McapConfig().epoch_ns + (DAY * 24 + HOUR) * 3600 * NS_PER_S
     times = [m[1] for m in msgs]
     assert min(times) >= step_start
@@ -241,10 +241,61 @@ def test_killed_writer_leaves_a_readable_file(tmp_path):
     # Every message up to the last completed flush is there (the kill may come a little
     # after the print, so a few more steps may have made it).
     assert n_tf >= (flushed + 1) * 50 and n_tf % 50 == 0
-    assert error is not None or n_tf > (flushed + 1) * 50
+    assert isinstance(error, McapError)  # the file just stops: no data end, no footer
     # And make_reader in streaming mode decodes them.
     from pact_drake.recording import iter_mcap_messages
 
     decoded = [m for m in iter_mcap_messages(path, ["/tf"])]
     assert len(decoded) == n_tf
     assert decoded[-1][2].transforms[0].translation.y == 49
+
+
+def test_logging_does_not_change_the_simulation(tmp_path):
+    """The streaming system only publishes: same commands, same plant state, bit for bit."""
+    from logging_fixtures import ready_trajectory, scenario
+
+    from pact_drake.episode_logger import EpisodeLogger
+    from pact_drake.station import build_station
+
+    def simulate(logger):
+        station = build_station(scenario(), **(logger.station_kwargs() if logger else {}))
+        if logger is not None:
+            logger.on_station(station)
+            logger.on_step_start(0, 0, 9)
+        station.command_trajectory(ready_trajectory(station, duration=1.0))
+        station.advance(1.3)
+        ctx = station.plant_context()
+        return np.concatenate([station.plant.GetPositions(ctx), station.plant.GetVelocities(ctx)])
+
+    with EpisodeLogger(tmp_path, LoggingConfig()) as logger:
+        logged = simulate(logger)
+        assert logger.system.busy_s > 0
+    assert np.array_equal(simulate(None), logged)
+
+
+@pytest.mark.slow
+def test_episode_events_are_logged_per_step(tmp_path):
+    """run_episode(logger=LoggingConfig()) with fidelity none: every step's events, at its
+    simulated hour; only the need carries ground_truth."""
+    from pact_drake.episode import run_episode
+    from pact_drake.scenario import load_scenario
+
+    sc = load_scenario("default", ["episode.fidelity=none", "episode.steps_per_day=2",
+                                   "episode.days=1", "episode.method=ASK-RL"])
+    result = run_episode(sc, tmp_path / "run", progress=False, logger=LoggingConfig())
+    msgs, meta = read_all(tmp_path / "run" / "episode.mcap")
+    assert meta["run"]["seed"] == str(sc.random_seed)
+    for record in result.records:
+        hour_ns = McapConfig().epoch_ns + (record.day * 24 + record.hour) * 3600 * NS_PER_S
+        mine = [m for m in msgs if isinstance(m[2], dict) and m[2].get("step") == record.step]
+        topics = {m[0] for m in mine}
+        assert topics >= {Topics.STEP, Topics.NEED, Topics.OBSERVATION, Topics.INTENT_STAGE,
+                          Topics.TASK_STAGE, Topics.ASSISTANCE, Topics.OUTCOME,
+                          Topics.FEEDBACK}
+        assert all(m[1] == hour_ns for m in mine)  # no station: the clock stays at the hour
+        need = next(m[2] for m in mine if m[0] == Topics.NEED)
+        assert need["ground_truth"] is True
+        assert need["data"]["intent"]["id"] == record.need.intent.id
+        assert not any("ground_truth" in m[2] for m in mine if m[0] != Topics.NEED)
+        asked = int(record.intent_stage.asked) + int(record.task_stage.asked)
+        assert sum(m[0] == Topics.QUESTION for m in mine) == asked

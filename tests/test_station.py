@@ -18,8 +18,8 @@ EXPORTED_PORTS = ("fetch_state", "fetch_desired_state", "fetch_desired_positions
                   "body_poses", "contact_results", "query_object", "person_pose")
 
 
-def make_station(scene: str):
-    return build_station(load_scenario("default", [f"station.scene={scene}"]))
+def make_station(scene: str, *overrides: str):
+    return build_station(load_scenario("default", [f"station.scene={scene}", *overrides]))
 
 
 @pytest.fixture(scope="module")
@@ -33,7 +33,8 @@ def test_five_scenes_exist():
 
 @pytest.mark.parametrize("scene", SCENES)
 def test_scene_builds_and_rests_for_one_second(scene):
-    station = make_station(scene)
+    # Every object simulated every step (no sleeping): the resting contact physics itself.
+    station = make_station(scene, "station.sleep_resting_objects=false")
     catalog = station.catalog
     # Every receptacle's furniture and every catalog object exists in the plant.
     names = {station.scene_graph.model_inspector().GetName(g)
@@ -212,3 +213,37 @@ def test_unknown_object_in_clip_is_rejected(apartment):
                       place_time=0.5, place_position=(0, 0, 0))
     with pytest.raises(KeyError, match="no_such_thing"):
         apartment.play_clip(clip)
+
+
+def test_sleeping_objects_stay_put_and_wake_near_hands():
+    station = make_station("apartment")
+    station.advance(0.3)
+    asleep = set(station.sleeping_objects())
+    assert len(asleep) > len(station.object_ids()) // 2
+    poses = {oid: station.object_pose(oid).translation().copy() for oid in asleep}
+    station.advance(1.0)
+    for oid in asleep & set(station.sleeping_objects()):
+        np.testing.assert_array_equal(station.object_pose(oid).translation(), poses[oid])
+    # The person's hand next to a sleeping object wakes it.
+    oid = sorted(asleep)[0]
+    p = station.object_pose(oid).translation()
+    pose = np.zeros(4 + len(HUMANOID_JOINTS))
+    pose[:4] = (p[0] - 0.3, p[1] + 0.2, 0.93, 0.0)
+    station.set_person_pose(pose)
+    station.advance(0.2)
+    assert oid not in station.sleeping_objects()
+    # A teleported object wakes, falls onto its surface and settles there.
+    other = next(o for o in station.catalog.objects if o.id in station.sleeping_objects())
+    X = station.object_pose(other.id)
+    lifted = X.translation() + [0, 0, 0.05]
+    station.set_object_pose(other.id, type(X)(X.rotation(), lifted))
+    assert other.id not in station.sleeping_objects()
+    station.advance(1.0)
+    np.testing.assert_allclose(station.object_pose(other.id).translation(), X.translation(),
+                               atol=0.01)
+
+
+def test_sleep_off_simulates_everything():
+    station = make_station("apartment", "station.sleep_resting_objects=false")
+    station.advance(0.5)
+    assert station.sleeping_objects() == []

@@ -9,7 +9,11 @@ from torch import nn
 
 
 def make_mlp(
-    in_dim: int, hidden: int, n_hidden: int, out_dim: int, generator: torch.Generator,
+    in_dim: int,
+    hidden: int,
+    n_hidden: int,
+    out_dim: int,
+    generator: torch.Generator,
     out_gain: float = 1.0,
 ) -> nn.Sequential:
     """``n_hidden`` tanh layers of width ``hidden`` then a linear output.

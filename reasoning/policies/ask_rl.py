@@ -53,7 +53,7 @@ class PPOConfig:
     n_hidden: int = 2  # hidden layers per network
     learning_rate: float = 1e-3  # Adam step size
     adam_eps: float = 1e-5
-    gamma: float = 0.9  # discount inside a day's trajectory
+    gamma: float = 0.5  # discount inside a day's trajectory (decisions couple only via the budget)
     gae_lambda: float = 0.95  # GAE lambda
     update_epochs: int = 8  # passes over the day's transitions per update
     num_minibatches: int = 2  # minibatches per epoch (fewer if the day is short)
@@ -332,7 +332,11 @@ class AskRLPolicy(AskPolicy):
     ) -> None:
         self.stage = check_stage(stage)
         self.c_ask, self.c_err = check_costs(config)
-        self.ppo = ppo_config or getattr(config, "ppo_config", None) or PPOConfig()
+        if ppo_config is None:  # defaults, with the robot config's network width
+            ppo_config = PPOConfig()
+            if hasattr(config, "policy_hidden"):
+                ppo_config = dataclasses.replace(ppo_config, hidden=int(config.policy_hidden))
+        self.ppo = ppo_config
         self.learner = PPOLearner(self.ppo, policy_seed(seed, stage, self.name))
 
     # -- decisions on feature vectors (also what the Gymnasium env drives) --

@@ -1,0 +1,18 @@
+"""No-Ask: never asks (the robot always acts on its own inference)."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from reasoning.ask_policy import AskContext, AskDecision, AskPolicy
+from reasoning.policies._common import check_stage
+
+
+class NoAskPolicy(AskPolicy):
+    name = "no_ask"
+
+    def __init__(self, stage: str, seed: int = 0, config: Any = None) -> None:
+        self.stage = check_stage(stage)
+
+    def decide(self, ctx: AskContext) -> AskDecision:
+        return AskDecision(ask=False, probability=0.0)

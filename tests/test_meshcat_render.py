@@ -1,0 +1,114 @@
+"""Meshcat recordings exported to HTML, rendered by headless Chromium, and ``view``.
+
+The render tests skip (with a message) only where Chromium is not installed.
+"""
+
+from __future__ import annotations
+
+import argparse
+import shutil
+
+import numpy as np
+import pytest
+from logging_fixtures import STEP, hand_record, logged_step, scenario
+from PIL import Image
+
+from pact_drake.episode_logger import LoggingConfig
+from pact_drake.render import RenderError, image_stats, render_html
+
+needs_chromium = pytest.mark.skipif(shutil.which("chromium") is None,
+                                    reason="chromium is not installed (apt-get install chromium)")
+
+
+def test_image_stats_tell_blank_from_busy(tmp_path):
+    flat = tmp_path / "flat.png"
+    Image.fromarray(np.full((64, 64, 3), 200, np.uint8)).save(flat)
+    busy = tmp_path / "busy.png"
+    rng = np.random.default_rng(0)
+    Image.fromarray(rng.integers(0, 255, (64, 64, 3), dtype=np.uint8)).save(busy)
+    assert not image_stats(flat).not_blank()
+    assert image_stats(flat).colors == 1 and image_stats(flat).std == 0
+    assert image_stats(busy).not_blank()
+
+
+def test_render_of_a_missing_file_is_a_clear_error(tmp_path):
+    with pytest.raises(RenderError, match="no such HTML file"):
+        render_html(tmp_path / "nothing.html", tmp_path / "x.png")
+
+
+def _mean_abs_diff(a, b) -> float:
+    with Image.open(a) as ia, Image.open(b) as ib:
+        return float(np.abs(np.asarray(ia.convert("RGB"), float)
+                            - np.asarray(ib.convert("RGB"), float)).mean())
+
+
+@pytest.fixture(scope="module")
+def recorded_run(tmp_path_factory):
+    """A run directory with one logged physics step: MCAP, a step recording, a record."""
+    from pact_drake.episode import scenario_yaml
+    from pact_drake.run_dir import RunDir
+
+    rd = RunDir(tmp_path_factory.mktemp("run") / "run")
+    sc = scenario()
+    rd.create({"method": "ASK-RL", "seed": 0, "fidelity": "physics"}, scenario_yaml(sc))
+    record = hand_record()
+    logger, _ = logged_step(rd.path, LoggingConfig(record="step"), record=record)
+    rd.append_record(record)
+    logger.close()
+    return rd, logger
+
+
+@pytest.mark.slow
+@needs_chromium
+def test_step_recording_renders_the_scene(recorded_run, tmp_path):
+    from pydrake.geometry import Meshcat
+
+    _, logger = recorded_run
+    (html,) = logger.recordings
+    assert html.name == f"step_{STEP:04d}.html" and html.stat().st_size > 100_000
+    shot = render_html(html, tmp_path / "step.png")
+    stats = image_stats(shot)
+    assert (stats.width, stats.height) == (1024, 768)
+    assert stats.not_blank(min_std=10, min_colors=200), stats
+    # An empty Meshcat page (background and grid only) seen from the same camera looks
+    # clearly different.
+    from pact_drake.catalog import load_scene
+    from pact_drake.recording import frame_camera
+
+    meshcat = Meshcat()
+    frame_camera(meshcat, load_scene(scenario().station.scene))
+    empty = tmp_path / "empty.html"
+    empty.write_text(meshcat.StaticHtml())
+    empty_shot = render_html(empty, tmp_path / "empty.png")
+    assert _mean_abs_diff(shot, empty_shot) > 8.0
+
+
+@pytest.mark.slow
+@needs_chromium
+def test_view_lists_the_run_and_replays_the_mcap(recorded_run, tmp_path, capsys):
+    from pact_drake.recording import add_view_arguments, replay_frames, view_command
+
+    rd, logger = recorded_run
+    parser = argparse.ArgumentParser()
+    add_view_arguments(parser)
+    assert view_command(parser.parse_args([str(rd.path)])) == 0
+    out = capsys.readouterr().out
+    assert f"step {STEP:>3}" in out and "step_0017.html" in out and "episode.mcap" in out
+    frames, start = replay_frames(logger.mcap_path, step=STEP)
+    assert start["step"] == STEP and len(frames) >= 20
+    assert sum(f.fetch_q is not None for f in frames) >= 20
+    html = tmp_path / "replay.html"
+    assert view_command(parser.parse_args([str(rd.path), "--step", str(STEP),
+                                           "--html", str(html)])) == 0
+    assert "replayed" in capsys.readouterr().out
+    stats = image_stats(render_html(html, tmp_path / "replay.png"))
+    assert stats.not_blank(min_std=10, min_colors=200), stats
+
+
+def test_view_of_a_non_run_directory_is_an_error(tmp_path, capsys):
+    from pact_drake.recording import add_view_arguments, view_command
+
+    parser = argparse.ArgumentParser()
+    add_view_arguments(parser)
+    assert view_command(parser.parse_args([str(tmp_path)])) == 2
+    assert "not a run directory" in capsys.readouterr().err
