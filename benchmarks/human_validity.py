@@ -14,6 +14,9 @@ protocol"):
   intents (previous intent one-hot, bag of earlier intents, hour one-hot),
   pooled over people, same day split: accuracy (paper 0.789) and weighted F1
   (paper 0.790);
+* trait coherence (extra): correlation across people of each Big-Five trait
+  with the mean vocabulary affinity of the intents they chose (aligned, paper
+  0.342) and with the other traits' affinities (mismatched, paper -0.497);
 * generation speed: seconds per 12-step day after the embeddings are cached.
 
 Within a day, the scene state follows the need: every task's object ends on
@@ -129,6 +132,26 @@ def temporal_features(records: list[dict], index: dict[str, int]):
     return np.array(xs), ys
 
 
+def trait_coherence(records: list[dict], profiles) -> tuple[float, float]:
+    """Correlation across people of each trait with the behaviour it should drive.
+
+    A person's behaviour score for trait t is the mean affinity to t (from the
+    vocabulary) of the intents they chose. Aligned: corr(trait t, score t),
+    averaged over traits; mismatched: corr(trait t, score t') for t != t'.
+    """
+    vocab = load_vocabulary()
+    ids = [p.id for p in profiles]
+    scores = np.zeros((len(ids), len(TRAITS)))
+    for row, pid in enumerate(ids):
+        chosen = [n.intent.id for r in records if r["person"] == pid for n in r["needs"]]
+        for col, t in enumerate(TRAITS):
+            scores[row, col] = np.mean([vocab.get(i).traits.get(t, 0.0) for i in chosen])
+    traits = np.array([[p.traits[t] for t in TRAITS] for p in profiles])
+    corr = np.corrcoef(traits.T, scores.T)[: len(TRAITS), len(TRAITS) :]
+    off = ~np.eye(len(TRAITS), dtype=bool)
+    return float(np.diag(corr).mean()), float(corr[off].mean())
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--days", type=int, default=20)
@@ -160,15 +183,19 @@ def main() -> None:
     )
     macro = float(f1_score(yte, pred, average="macro", zero_division=0))
 
+    aligned, mismatched = trait_coherence(records, profiles)
+
     print(f"\n{len(profiles)} people x {args.days} days, seed {args.seed}, "
           f"train {len(train)} days / test {len(test)} days")  # fmt: skip
-    print(f"{'metric':42s} {'ours':>7s} {'paper':>7s} {'diff':>7s}")
+    print(f"{'metric':48s} {'ours':>7s} {'paper':>7s} {'diff':>7s}")
     for name, paper in PAPER.items():
-        print(f"{name:42s} {ours[name]:7.3f} {paper:7.3f} {ours[name] - paper:+7.3f}")
-    print(f"{'temporal: current intent (macro F1)':42s} {macro:7.3f}")
-    print(f"{'Big-Five std (sample, ddof=1)':42s} {float(traits.std(axis=0, ddof=1).mean()):7.3f}")
+        print(f"{name:48s} {ours[name]:7.3f} {paper:7.3f} {ours[name] - paper:+7.3f}")
+    print(f"{'temporal: current intent (macro F1)':48s} {macro:7.3f}")
+    print(f"{'Big-Five std (sample, ddof=1)':48s} {float(traits.std(axis=0, ddof=1).mean()):7.3f}")
     per_trait = ", ".join(f"{t} {s:.2f}" for t, s in zip(TRAITS, traits.std(axis=0), strict=True))
     print(f"  per trait: {per_trait}")
+    print(f"{'trait coherence: aligned corr (paper 0.342)':48s} {aligned:7.3f}")
+    print(f"{'trait coherence: mismatched corr (paper -0.497)':48s} {mismatched:7.3f}")
     distinct = np.mean([len({n.intent.id for n in r["needs"]}) for r in records])
     print(f"distinct intents per day: {distinct:.1f} of {len(HOURS)}")
     print(f"need generation: {sec_per_day * 1000:.1f} ms per 12-step day (embeddings cached)")

@@ -63,11 +63,29 @@ def _sim_seconds_of(mcap: Path) -> float:
     return total
 
 
+def _untimed(record) -> dict:
+    """A record as JSON without its wall-clock fields."""
+    from pact_drake.world import to_jsonable
+
+    def strip(x):
+        if isinstance(x, dict):
+            return {k: strip(v) for k, v in x.items()
+                    if k not in ("timings", "wall_time_s", "plan_time_s")}
+        if isinstance(x, list):
+            return [strip(v) for v in x]
+        return x
+
+    return strip(to_jsonable(record))
+
+
 def run_episode_mode(out: Path, steps: int, seed: int, config: LoggingConfig
                      ) -> tuple[float, float, Path, int]:
     from pact_drake.episode import run_episode
 
     sc = _scenario(steps, seed)
+    # Warm-up (embedding model, robot heads) so that neither timed run pays for it.
+    warm = load_scenario("default", ["episode.steps_per_day=1", "episode.fidelity=none"])
+    run_episode(warm, out / "warmup", progress=False, resume=False)
     t0 = time.perf_counter()
     plain = run_episode(sc, out / "plain", progress=True, resume=False)
     wall_plain = time.perf_counter() - t0
@@ -76,8 +94,8 @@ def run_episode_mode(out: Path, steps: int, seed: int, config: LoggingConfig
     logged = run_episode(sc, out / "logged", progress=True, resume=False, logger=logger)
     logger.close()
     wall_logged = time.perf_counter() - t0
-    same = [r.outcome for r in plain.records] == [r.outcome for r in logged.records]
-    print(f"records identical with and without logging: {same}")
+    same = [_untimed(r) for r in plain.records] == [_untimed(r) for r in logged.records]
+    print(f"records identical with and without logging (wall-time fields aside): {same}")
     return wall_plain, wall_logged, logger, len(logged.records)
 
 

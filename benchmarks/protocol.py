@@ -90,8 +90,8 @@ def main() -> int:
             total_steps += steps
             line = (f"kinematic type{t}: {steps} steps in {wall:.1f} s "
                     f"({wall / max(steps, 1):.1f} s/step incl. station build); "
-                    f"physical success {s['physical_success']:.3f}, failed steps "
-                    f"{s['failed_steps']}")
+                    f"physical success {s['physical_success']:.3f}, steps with errors "
+                    f"{s['steps_with_errors']}")
             lines.append(line)
             print(line, flush=True)
         per_step = total_wall / max(total_steps, 1)
@@ -105,8 +105,8 @@ def main() -> int:
                                   args.physics_steps)
         line = (f"physics type1: {steps} steps in {wall:.1f} s ({wall / max(steps, 1):.1f} "
                 f"s/step); one 12-step day ~ {wall / max(steps, 1) * 12 / 60:.1f} min; "
-                f"physical success {s['physical_success']:.3f}, failed steps "
-                f"{s['failed_steps']}")
+                f"physical success {s['physical_success']:.3f}, steps with errors "
+                f"{s['steps_with_errors']}")
         lines.append(line)
         print(line, flush=True)
 

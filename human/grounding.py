@@ -70,6 +70,7 @@ class GroundingPrefs:
     objects: tuple[str, ...] = ()  # kinds or categories
     places: tuple[str, ...] = ()  # receptacle kinds or room names
     preference_weight: float = 0.25
+    substitute_prob: float = 0.0  # chance a slot also admits same-category substitutes
 
 
 def is_reachable(receptacle: Receptacle) -> bool:
@@ -141,10 +142,15 @@ class SceneIndex:
         targets = self.targets(kinds, slot.rooms)
         return self._servable(self.slot_objects(slot), targets)
 
-    def pairs(self, slot: PickPlaceSlot | ActivitySlot) -> list[tuple[SceneObject, Receptacle]]:
+    def pairs(
+        self, slot: PickPlaceSlot | ActivitySlot, widen: bool = False
+    ) -> list[tuple[SceneObject, Receptacle]]:
+        """(object, target) options of a slot; ``widen`` adds same-category substitutes."""
         kinds = slot.to if isinstance(slot, PickPlaceSlot) else slot.at
         targets = self.targets(kinds, slot.rooms)
         objs = self.slot_objects(slot)
+        if widen:
+            objs = objs + [o for o in self.fallback_objects(slot.objects) if o not in objs]
         return [(o, r) for r in targets for o in objs if o.receptacle != r.id]
 
 
@@ -232,7 +238,8 @@ def ground(
     slots = spec.type1 if type1 else spec.type2
     n_tasks = TYPE1_TASKS if type1 else TYPE2_TASKS
     avoid = avoid or {}
-    options = [(s, index.pairs(s)) for s in slots]
+    widen = rng.random(len(slots)) < prefs.substitute_prob
+    options = [(s, index.pairs(s, bool(w))) for s, w in zip(slots, widen, strict=True)]
     options = [(s, p) for s, p in options if p]
     min_slots = n_tasks if type1 else TYPE2_MIN_SLOTS
     if len(options) < min_slots:

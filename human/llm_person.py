@@ -10,7 +10,9 @@ unknown intents are repaired to the nearest allowed intent (id, text, then
 embedding), unknown objects or receptacles to the nearest scene entry by
 name embedding; tasks that break the grounding rules (unreachable, already on
 target, duplicate object) are dropped, and missing tasks are filled from the
-deterministic grounding of the intent. Every repair is recorded.
+deterministic grounding of the intent. Every repair is recorded in
+``LLMHuman.repairs``; a reply with no usable JSON is rejected and the hour
+falls back to the deterministic :class:`SimulatedHuman` need.
 
 Every response is cached on disk under ``cache_dir``, keyed by the SHA-256 of
 the full request (model, messages, temperature, max_tokens, seed), so runs
@@ -249,10 +251,15 @@ class LLMHuman(SimulatedHuman):
             raise GroundingFailure(f"scene '{catalog.name}': no intent allowed at hour {hour}")
         seed = int(self._rng(day, hour).integers(2**31))
         text = self._complete(self._messages(day, hour, catalog, ct, allowed), seed)
-        parsed = parse_need_response(
-            text, vocab=self.vocab, catalog=catalog, collaboration=ct, allowed=allowed,
-            rng=self._rng(day, hour, 1),
-        )  # fmt: skip
+        try:
+            parsed = parse_need_response(
+                text, vocab=self.vocab, catalog=catalog, collaboration=ct, allowed=allowed,
+                rng=self._rng(day, hour, 1),
+            )  # fmt: skip
+        except LLMResponseError as exc:  # reject the reply: the deterministic person acts
+            need = super().need_at(day, hour, catalog, ct)
+            self.repairs[(day, hour)] = [f"reply rejected ({exc}); deterministic need used"]
+            return need
         spec = self.vocab.get(parsed.intent_id)
         need = Need(Intent(spec.id, spec.text), tuple(parsed.tasks), ct)
         self.repairs[(day, hour)] = parsed.repairs

@@ -18,9 +18,15 @@ hour), when that intent is still available. The chosen intent is grounded in
 the scene (:mod:`human.grounding`); the day's retrieved tasks make the person
 avoid re-using objects they just handled.
 
+``memory=False`` drops the retrieval terms (the person still never repeats an
+intent within a day). Routine strengths (0.81..0.97 in models/people/) are
+tuned so that benchmarks/human_validity.py lands near the paper's validation
+figures (intent predictability from earlier intents ~0.79).
+
 Every random draw comes from ``numpy.random.default_rng([seed, person, day, hour])``
-(and ``[seed, person, day]`` for the day's noise): the same seed gives the same
-days, whatever the call order.
+(and ``[seed, person, day, 1000]`` for the day's noise and routine draws): the
+same seed and the same scene states give the same days, bit for bit, and a
+re-generated hour gives the same need.
 """
 
 from __future__ import annotations
@@ -82,6 +88,7 @@ class HumanConfig:
     day_noise: float = 0.6  # std of the per-day intent noise
     temperature: float = 1.0
     object_avoid: float = 0.8  # avoid weight for objects in retrieved tasks
+    substitute_prob: float = 0.1  # a slot admits same-category substitutes (day-to-day variety)
     memory: MemoryConfig = field(default_factory=MemoryConfig)
 
 
@@ -174,7 +181,11 @@ class SimulatedHuman:
             for h in HOURS
         }
         self._embedded_scenes: set[str] = set()
-        self._prefs = GroundingPrefs(profile.preferred_objects, profile.preferred_places)
+        self._prefs = GroundingPrefs(
+            profile.preferred_objects,
+            profile.preferred_places,
+            substitute_prob=self.config.substitute_prob,
+        )
 
     # ------------------------------------------------------------------ rng
     def _rng(self, *parts: int) -> np.random.Generator:

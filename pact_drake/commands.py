@@ -116,7 +116,7 @@ def handle_run(args: argparse.Namespace) -> int:
     print(f"steps {s['steps']}  intent F1 {s['intent_f1']:.3f}  task F1 {s['task_f1']:.3f}  "
           f"task acc {s['task_accuracy']:.3f}  ASK rate {s['ask_rate']:.3f}  "
           f"U {s['utility']:.3f}  physical success {s['physical_success']:.3f}  "
-          f"failed steps {s['failed_steps']}  wall {result.wall_time_s:.1f} s")
+          f"steps with errors {s['steps_with_errors']}  wall {result.wall_time_s:.1f} s")
     return 0
 
 

@@ -218,12 +218,11 @@ class Episode:
     def _ensure_station(self, scene: str) -> None:
         if self.fidelity == "none" or self.station_scene == scene:
             return
-        from pact_drake.execution import AssistanceExecutor
-        from pact_drake.station import build_station
+        from pact_drake.execution import AssistanceExecutor, build_assistance_station
 
         scenario = dataclasses.replace(
             self.scenario, station=dataclasses.replace(self.scenario.station, scene=scene))
-        self.station = build_station(
+        self.station = build_assistance_station(
             scenario, **(self.logger.station_kwargs() if self.logger is not None else {}))
         if self.logger is not None:
             self.logger.on_station(self.station)
@@ -425,9 +424,8 @@ class Episode:
         return stats
 
     def _apply_first_task(self, first: Task) -> SceneCatalog:
-        if first.kind == "pick_place":
-            return move_object(self.catalog, first.object_id, first.receptacle)
-        return self.catalog
+        """The catalog after the first task (its object set down on the task's receptacle)."""
+        return move_object(self.catalog, first.object_id, first.receptacle)
 
     def _perform_first_task(self, day: int, k: int, hour: int, first: Task) -> Observation:
         if self.fidelity == "none":
@@ -504,6 +502,7 @@ class Episode:
         }
         if self.station is not None:
             state["station"] = self._station_state()
+            state["executor_goal_count"] = int(self.executor.goal_count)
         self.run_dir.commit_checkpoint(tmp, state)
 
     def _station_state(self) -> dict[str, Any]:
@@ -547,6 +546,7 @@ class Episode:
             if self.fidelity != "none":
                 self._ensure_station(self.scene)
                 self._restore_station(state["station"])
+                self.executor.goal_count = int(state["executor_goal_count"])
         return int(state["records"])
 
     @property

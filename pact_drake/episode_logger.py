@@ -64,6 +64,8 @@ class LoggingConfig:
             (under ``<run dir>/meshcat``). Starts Meshcat (not necessarily live).
         draw_plans: draw each trajectory's end-effector trace, base path and frames in
             Meshcat (when Meshcat is on).
+        recording_fps: frames per second of the recordings (at most the station's
+            Meshcat publish rate; lower keeps day-long recordings small).
     """
 
     mcap: bool = True
@@ -71,6 +73,7 @@ class LoggingConfig:
     meshcat: bool = False
     record: str = "none"
     draw_plans: bool = True
+    recording_fps: float = 12.5
 
     def __post_init__(self) -> None:
         if self.record not in RECORD_MODES:
@@ -354,10 +357,11 @@ class EpisodeLogger:
 
     # --- Meshcat recordings -------------------------------------------------
     def _start_recording(self, label: str) -> None:
-        if self.meshcat is None:
-            return
+        if self.meshcat is None or self.station is None:
+            return  # fidelity none: nothing to record
         period = self.station.config.publish_period if self.station is not None else 0.04
-        self.meshcat.StartRecording(frames_per_second=1.0 / period,
+        fps = min(1.0 / period, self.config.recording_fps)
+        self.meshcat.StartRecording(frames_per_second=fps,
                                     set_visualizations_while_recording=self.config.meshcat)
         t = self._station_time()
         self.meshcat.get_mutable_recording().set_start_time(t if t is not None else 0.0)

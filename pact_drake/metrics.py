@@ -266,7 +266,7 @@ def summarize_counts(counts: Sequence[StepCounts], costs: CostWeights = UNIT_COS
         "physical_success": _ratio(sum(c.goals_succeeded for c in counts), goals)
         if goals
         else float("nan"),
-        "failed_steps": sum(c.failed for c in counts),
+        "steps_with_errors": sum(c.failed for c in counts),
     }
 
 

@@ -16,9 +16,10 @@ Two sources, one output:
   :func:`pact_drake.catalog.receptacle_under` at those positions, the room
   from where the person's pelvis ends.
 * fidelity ``none``: :func:`observe_task` reads the same fields straight
-  off the performed first task (no simulation): moved object, source and
-  target for pick-and-place, motion and receptacle for activities, the
-  person at the receptacle's room.
+  off the performed first task (no simulation), as the motion clip would
+  produce them: the object moved from where it rests to the task's
+  receptacle, the activity's motion and receptacle, the person in the
+  receptacle's room.
 
 The latent Need never enters the Observation beyond what the performed first
 task shows.
@@ -152,14 +153,20 @@ def observe_task(
 ) -> Observation:
     """The Observation of a first task in fidelity ``none`` (no simulation).
 
-    Pick-and-place: the task's object moved from its source to its target,
-    the person ends at the target's room. Activity: the person performs the
-    task's motion at its receptacle holding the task's object.
+    As the person's motion clip does it (:func:`human.motion.clip_for_task`):
+    the task's object is fetched from where it rests now and set down on the
+    task's receptacle; for an activity the person also does the task's motion
+    there, holding the object. ``catalog`` is the scene *before* the task.
     """
     rec = catalog.receptacle(task.receptacle)
     person_xy = (float(rec.center[0]), float(rec.center[1]))
     free_form = collaboration == CollaborationType.FREE_FORM
     pick_place = task.kind == "pick_place"
+    try:
+        source = catalog.object(task.object_id).receptacle
+    except KeyError:
+        source = task.source
+    moved = source != task.receptacle
     return Observation(
         day=day,
         hour=hour,
@@ -167,9 +174,9 @@ def observe_task(
         collaboration=collaboration,
         person_room=rec.room,
         activity="pick_place" if pick_place else (task.motion or task.kind),
-        moved_object=task.object_id if pick_place else None,
-        moved_from=task.source if pick_place else None,
-        moved_to=task.receptacle if pick_place else None,
+        moved_object=task.object_id if moved else None,
+        moved_from=source if moved else None,
+        moved_to=task.receptacle if moved else None,
         interacted=task.receptacle if free_form else None,
         held_object=task.object_id if free_form else None,
         task_text=None if free_form else task.text,

@@ -23,6 +23,8 @@ from planners.fetch_model import FetchModel, load_fetch_model
 from planners.ompl_util import path_valid, plan_path, planner_class, problem_seed
 from planners.retime import RetimeResult, retime_path
 
+UNTUCK_TORSO = 0.3  # torso height (m) before the arm leaves the tuck
+
 
 @dataclass
 class ArmPlan:
@@ -63,8 +65,73 @@ class ArmPlanner:
 
         return valid
 
+    def untuck_chain(self, q_stow: np.ndarray) -> np.ndarray:
+        """Waypoints (torso + arm) out of Fetch's tuck: torso up, then the shoulder
+        lift and the elbow one at a time (the tuck sits in a narrow pocket)."""
+        m = self.model
+        idx = m.arm_torso
+        q = np.array(q_stow, float)[idx]
+        rows = [q.copy()]
+        q[0] = max(q[0], UNTUCK_TORSO)
+        rows.append(q.copy())
+        for joint in ("shoulder_lift_joint", "elbow_flex_joint"):
+            k = list(idx).index(m.index(joint))
+            q[k] = m.ready[m.index(joint)]
+            rows.append(q.copy())
+        return np.array(rows)
+
+    def _is_stowed(self, q: np.ndarray) -> bool:
+        idx = self.model.arm_torso[1:]
+        return bool(np.max(np.abs(np.asarray(q)[idx] - self.model.stow[idx])) < 1e-3)
+
     def plan(self, q_start: np.ndarray, q_goals: list[np.ndarray], name: str) -> ArmPlan:
-        """Arm path from ``q_start`` to one of ``q_goals`` (full Fetch q's)."""
+        """Arm path from ``q_start`` to one of ``q_goals`` (full Fetch q's).
+
+        Motions out of (into) the stow posture go through the untuck chain first
+        (last), when that chain is collision-free here.
+        """
+        started = time.perf_counter()
+        idx = self.model.arm_torso
+        valid = self.validity(q_start)
+        step = self.config.edge_step_rad
+        prefix = suffix = None
+        if self._is_stowed(q_start):
+            chain = self.untuck_chain(q_start)
+            if path_valid(chain, valid, step):
+                prefix = chain
+        if len(q_goals) == 1 and self._is_stowed(q_goals[0]):
+            chain = self.untuck_chain(q_goals[0])[::-1]
+            if path_valid(chain, valid, step):
+                suffix = chain
+        start = prefix[-1] if prefix is not None else np.asarray(q_start)[idx]
+        goals = [suffix[0]] if suffix is not None else [np.asarray(g)[idx] for g in q_goals]
+        core = plan_path(
+            lower=self.lower,
+            upper=self.upper,
+            is_valid=valid,
+            start=start,
+            goals=goals,
+            planner=self.config.arm_planner,
+            time_limit_s=self.config.arm_time_limit_s,
+            edge_step=step,
+            seed=problem_seed(self.seed, name),
+            name=name,
+        )
+        parts = [
+            p
+            for p in (
+                prefix[:-1] if prefix is not None else None,
+                core,
+                suffix[1:] if suffix is not None else None,
+            )
+            if p is not None
+        ]
+        path = np.vstack(parts)
+        timed = self.retime(path, valid, name)
+        return ArmPlan(path, timed, time.perf_counter() - started)
+
+    def plan_direct(self, q_start: np.ndarray, q_goals: list[np.ndarray], name: str) -> ArmPlan:
+        """Arm path from ``q_start`` to one of ``q_goals``, OMPL only."""
         started = time.perf_counter()
         idx = self.model.arm_torso
         valid = self.validity(q_start)

@@ -189,8 +189,20 @@ def _exclude_environment_pairs(
         for g in inspector.GetAllGeometryIds(Role.kProximity)
         if inspector.GetFrameId(g) not in robot_frames
     ]
+    # Held-object proxies never collide with the hand holding them or each other.
+    proxies, hand = [], []
+    for b in plant.GetBodyIndices(fetch):
+        body = plant.get_body(b)
+        geoms = plant.GetCollisionGeometriesForBody(body)
+        if body.name().startswith("held_"):
+            proxies += geoms
+        elif body.name() in HAND_BODIES:
+            hand += geoms
     scene_graph.collision_filter_manager().Apply(
-        CollisionFilterDeclaration().ExcludeWithin(GeometrySet(env))
+        CollisionFilterDeclaration()
+        .ExcludeWithin(GeometrySet(env))
+        .ExcludeWithin(GeometrySet(proxies))
+        .ExcludeBetween(GeometrySet(proxies), GeometrySet(hand))
     )
 
 
@@ -253,17 +265,12 @@ class PlanningWorld:
         )
         self.gripper_body = self.plant.GetBodyByName(GRIPPER_BODY, self.fetch)
         self.grasp_frame = self.plant.GetFrameByName(GRASP_FRAME, self.fetch)
-        hand = [self.plant.GetBodyByName(n, self.fetch) for n in HAND_BODIES]
-        proxy_bodies = [self.plant.get_body(j.child_body().index()) for j in self._proxies.values()]
-        for proxy in proxy_bodies:
-            for other in hand + proxy_bodies:
-                if other.index() != proxy.index():
-                    self.checker.SetCollisionFilteredBetween(proxy, other, True)
         self._context = self.diagram.CreateDefaultContext()
         self._plant_context = self.plant.GetMyMutableContextFromRoot(self._context)
         self._carrier = self.plant.GetJointByName("held_carrier_joint", fetch)
-        for joint in self._proxies.values():
-            joint.set_translation(self._plant_context, PARKED)
+        self._parked = {k: PARKED - 10.0 * i for i, k in enumerate(self._proxies)}
+        for k, joint in self._proxies.items():
+            joint.set_translation(self._plant_context, self._parked[k])
         self.q_full = self.plant.GetPositions(self._plant_context).copy()
         self.fetch_slice = np.array([j.position_start() for j in self._fetch_joints], dtype=int)
         self.held: Held | None = None
@@ -340,7 +347,7 @@ class PlanningWorld:
     def _set_proxy(self, kind: str, X_GripperO: RigidTransform | None) -> None:
         self.plant.SetPositions(self._plant_context, self.q_full)
         if X_GripperO is None:
-            self._proxies[kind].set_translation(self._plant_context, PARKED)
+            self._proxies[kind].set_translation(self._plant_context, self._parked[kind])
         else:
             self._carrier.SetPose(self._plant_context, X_GripperO)
             self._proxies[kind].set_translation(self._plant_context, 0.0)

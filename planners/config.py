@@ -41,7 +41,7 @@ class PlanningConfig:
     arm_planner: str = "RRTConnect"
     base_planner: str = "RRTConnect"
     arm_time_limit_s: float = 2.0
-    base_time_limit_s: float = 1.0
+    base_time_limit_s: float = 3.0
     padding_m: float = 0.01
     edge_step_rad: float = 0.05
     base_edge_step_m: float = 0.05
@@ -56,7 +56,7 @@ class PlanningConfig:
     max_reach_height_m: float = 1.6
     lift_height_m: float = 0.08
     approach_distance_m: float = 0.10
-    place_drop_m: float = 0.012
+    place_drop_m: float = 0.02
     place_samples: int = 6
     place_edge_margin_m: float = 0.05
     object_clearance_m: float = 0.03

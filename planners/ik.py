@@ -30,8 +30,8 @@ class FetchIK:
     def __init__(
         self,
         *,
-        position_tolerance: float = 0.002,
-        angle_tolerance: float = 0.02,
+        position_tolerance: float = 0.001,
+        angle_tolerance: float = 0.01,
     ) -> None:
         self.model: FetchModel = load_fetch_model()
         self.plant = MultibodyPlant(0.0)

@@ -69,6 +69,7 @@ def _toppra(
     # Chord-length knots keep the spline's speed even along the path.
     lengths = np.linalg.norm(np.diff(waypoints, axis=0), axis=1)
     s = np.concatenate([[0.0], np.cumsum(lengths)]) / max(lengths.sum(), 1e-12)
+    s[-1] = 1.0
     path = toppra.SplineInterpolator(s, waypoints, bc_type="clamped")
     constraints = [
         tconstraint.JointVelocityConstraint(np.column_stack([-vel, vel])),

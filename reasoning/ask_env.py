@@ -33,6 +33,7 @@ from reasoning.ask_features import (
     FEATURE_HIGH,
     FEATURE_INDEX,
     FEATURE_LOW,
+    FEATURE_NAMES,
     ask_features,
     check_features,
 )
@@ -49,7 +50,7 @@ class SyntheticConfig:
     budget_total: int = 4
     steps_per_day: int = 12  # hours 9..20
     max_retrieved: int = 5
-    bias: float = -0.5  # logit of P(needed) at the reference point
+    bias: float = -2.5  # logit of P(needed) at the reference point (~37% needed overall)
     w_top: float = 6.0  # per unit of (0.6 - top score)
     w_margin: float = 3.0  # per unit of (0.3 - margin)
     w_entropy: float = 1.5  # per unit of normalized entropy
@@ -167,6 +168,13 @@ class AskEnv(gym.Env):
         if episode_length < 1:
             raise ValueError(f"AskEnv episode_length must be >= 1, got {episode_length}")
         self.features = np.stack([check_features(f) for f, _ in decisions])
+        outside = np.argwhere((self.features < FEATURE_LOW) | (self.features > FEATURE_HIGH))
+        if outside.size:
+            row, col = (int(v) for v in outside[0])
+            raise ValueError(
+                f"AskEnv decision {row}: feature {FEATURE_NAMES[col]!r} = "
+                f"{self.features[row, col]} lies outside [{FEATURE_LOW[col]}, {FEATURE_HIGH[col]}]"
+            )
         self.needed = np.array([bool(n) for _, n in decisions], dtype=bool)
         self.c_ask = float(c_ask)
         self.episode_length = min(int(episode_length), len(decisions))

@@ -29,6 +29,9 @@ Feature definitions (ranges in brackets):
 - ``type1``, ``type2``: collaboration type one-hot [0, 1].
 - ``task_text_observed``: 1 if the observation carried a task text [0, 1].
 
+Unbounded ranges ("inf" above) are bounded by ``1e4`` in :data:`FEATURE_LOW`
+and :data:`FEATURE_HIGH` (the Gymnasium observation space).
+
 A NaN or infinite value raises ``ValueError`` naming the feature: a broken
 score is an error at its source, never a silent ask.
 """
@@ -69,14 +72,14 @@ FEATURE_NAMES: tuple[str, ...] = (
 FEATURE_DIM = len(FEATURE_NAMES)
 FEATURE_INDEX: dict[str, int] = {name: i for i, name in enumerate(FEATURE_NAMES)}
 
-_INF = float("inf")
+_BIG = 1e4  # "unbounded" features (raw scores, counts, days) stay below this
 # Documented bounds of each feature (used for the Gymnasium observation space).
 FEATURE_LOW = np.array(
-    [0, 0, -_INF, -_INF, 0, 0, 0, 0, -_INF, 0, -1, -1, -_INF, -_INF, 0, 0, 0, 0, 0],
+    [0, 0, -_BIG, -_BIG, 0, 0, 0, 0, -_BIG, 0, -1, -1, -_BIG, -_BIG, 0, 0, 0, 0, 0],
     dtype=np.float32,
 )
 FEATURE_HIGH = np.array(
-    [1, 1, _INF, _INF, 1, _INF, _INF, 1, _INF, 1, 1, 1, _INF, _INF, _INF, 1, 1, 1, 1],
+    [1, 1, _BIG, _BIG, 1, _BIG, _BIG, 1, _BIG, 1, 1, 1, _BIG, _BIG, _BIG, 1, 1, 1, 1],
     dtype=np.float32,
 )
 

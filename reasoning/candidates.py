@@ -394,10 +394,14 @@ def task_prior(options: list[TaskOption], struct: np.ndarray, observed: list[int
                ) -> np.ndarray:
     """P(option is one of the remaining tasks) from the template structure.
 
-    For intent i (weight w_i, normalised over the final intents), each of its
-    groundable slots other than the observed one is used with probability
-    expected / (other slots); within a slot, options share that by a softmax
-    of their context similarity, history vote and placement cues.
+    For intent i (weight w_i, normalised over the final intents), the
+    remaining tasks come from its groundable slots other than the observed
+    one. The vocabulary lists an intent's slots in the order they are
+    usually done, so when enough slots follow the observed one, those share
+    ``expected`` (each expected / later slots), and earlier slots get a small
+    floor; otherwise all other slots share it. Within a slot, options share
+    the slot's probability by a softmax of their context similarity, history
+    vote and placement cues.
     """
     n = len(options)
     prob = np.zeros(n)
@@ -414,11 +418,14 @@ def task_prior(options: list[TaskOption], struct: np.ndarray, observed: list[int
         slots_per_intent.setdefault(ii, set()).add(k)
     for (ii, k), members in groups.items():
         obs_k = observed[ii] if ii < len(observed) else None
-        others = len(slots_per_intent[ii] - ({obs_k} if obs_k is not None else set()))
+        slots = slots_per_intent[ii] - ({obs_k} if obs_k is not None else set())
+        later = {s for s in slots if obs_k is not None and s > obs_k}
         if k == obs_k:
             p_slot = 0.05
+        elif len(later) >= expected:  # slots are listed in the order they are done
+            p_slot = min(1.0, expected / len(later)) if k in later else 0.05
         else:
-            p_slot = min(1.0, expected / max(others, 1))
+            p_slot = min(1.0, expected / max(len(slots), 1))
         idx = np.array(members)
         p_within = _softmax(within[idx], temperature)
         wi = w[ii] if ii < len(w) else w[-1]

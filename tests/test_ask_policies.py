@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from pact_drake.world import Scored, Stage
-from reasoning.ask_env import synthetic_contexts
+from reasoning.ask_env import SyntheticConfig, need_probability, synthetic_contexts
 from reasoning.ask_features import FEATURE_DIM, FEATURE_INDEX, FEATURE_NAMES, ask_features
 from reasoning.ask_policy import AskContext, AskDecision, Budget
 from reasoning.policies import (
@@ -27,6 +27,17 @@ from reasoning.policies import (
 from reasoning.policies.rewards import ask_reward, optimal_ask_threshold, reward_table
 
 COSTS = SimpleNamespace(c_ask=0.3, c_err=1.0)
+
+
+@pytest.fixture(autouse=True)
+def _one_torch_thread():
+    """Tiny networks: one thread is fastest and avoids contention on shared CPUs."""
+    import torch
+
+    n = torch.get_num_threads()
+    torch.set_num_threads(1)
+    yield
+    torch.set_num_threads(n)
 
 
 def _with_scores(ctx: AskContext, scores: list[float]) -> AskContext:
@@ -173,7 +184,11 @@ def test_l2d_loss_is_the_papers():
 
 
 def test_sft_learns_the_labels():
-    data = synthetic_contexts(5, 600, stage=Stage.TASK)
+    """Near-deterministic needs (a sharp logistic rule): SFT gets close to the Bayes rule."""
+    sharp = SyntheticConfig(
+        bias=-7.5, w_top=18.0, w_margin=9.0, w_entropy=4.5, w_type2=2.4, w_no_text=1.2
+    )
+    data = synthetic_contexts(5, 600, sharp, stage=Stage.TASK)
     policy = AskSFTPolicy(Stage.TASK, 0, COSTS)
     for day in range(4):
         for ctx, needed in data[day * 120 : (day + 1) * 120]:
@@ -181,9 +196,12 @@ def test_sft_learns_the_labels():
         stats = policy.end_of_day(day)
     assert stats["n_labels"] == 480
     held = data[480:]
+    needed = np.array([n for _, n in held])
     acc = np.mean([policy.decide(c).ask == n for c, n in held])
-    base = max(np.mean([n for _, n in held]), 1 - np.mean([n for _, n in held]))
-    assert acc > base + 0.05, f"SFT accuracy {acc:.3f} vs majority {base:.3f}"
+    bayes = np.mean([(need_probability(ask_features(c), sharp) > 0.5) == n for c, n in held])
+    base = max(needed.mean(), 1 - needed.mean())
+    assert acc > base + 0.1, f"SFT accuracy {acc:.3f} vs majority {base:.3f}"
+    assert acc > bayes - 0.08, f"SFT accuracy {acc:.3f} vs Bayes rule {bayes:.3f}"
 
 
 # -- every policy: same seed, same decisions; checkpoints ----------------------

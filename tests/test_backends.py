@@ -97,8 +97,9 @@ def test_logprobs_where_offered(llm_server):  # noqa: F811
     # The test server runs without --logits_all: no logprobs, and the backend says so
     # instead of failing.
     backend = OpenAIBackend(base_url=llm_server.base_url, timeout_s=120.0)
-    r = backend.complete(ChatRequest(messages=QUESTION, max_tokens=3, logprobs=True,
-                                     top_logprobs=3))
+    r = backend.complete(
+        ChatRequest(messages=QUESTION, max_tokens=3, logprobs=True, top_logprobs=3)
+    )
     assert r.text and r.logprobs is None
     assert backend.logprobs_offered is False
 
@@ -145,5 +146,6 @@ def test_llama_cpp_backend_in_process():
     assert a.logprobs is not None and len(a.logprobs) == a.completion_tokens
     assert all(t.logprob <= 0.0 and len(t.top) >= 1 for t in a.logprobs)
     with pytest.raises(BackendError, match="text-only"):
-        backend.complete(ChatRequest(messages=({"role": "user", "content": [
-            {"type": "text", "text": "hi"}]},)))
+        backend.complete(
+            ChatRequest(messages=({"role": "user", "content": [{"type": "text", "text": "hi"}]},))
+        )

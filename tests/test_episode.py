@@ -278,3 +278,56 @@ def test_run_dir_truncates_a_torn_line(tmp_path):
     assert len(rd.read_record_dicts()) == 2
     rd.truncate_records(1)
     assert rd.read_record_dicts() == [{"a": 1}]
+
+
+def _scene_and_kinds():
+    from pact_drake.catalog import list_scenes, load_object_kinds, load_scene
+
+    return load_scene(list_scenes()[0]), load_object_kinds()
+
+
+def test_perception_from_task_type1_and_type2():
+    from pact_drake.perception import observe_task
+    from pact_drake.world import CollaborationType, Task
+
+    cat, _ = _scene_and_kinds()
+    obj = cat.objects[0]
+    target = next(r for r in cat.receptacles if r.id != obj.receptacle)
+    t1 = Task("pick_place", "put it there", obj.id, obj.kind, obj.category, target.id,
+              source=obj.receptacle)
+    o1 = observe_task(day=0, hour=9, catalog=cat, collaboration=CollaborationType.PICK_PLACE,
+                      task=t1)
+    assert (o1.moved_object, o1.moved_from, o1.moved_to) == (obj.id, obj.receptacle, target.id)
+    assert o1.task_text == "put it there" and o1.person_room == target.room
+    assert o1.held_object is None and o1.activity == "pick_place"
+    t2 = Task("activity", "read with it", obj.id, obj.kind, obj.category, target.id,
+              motion="read")
+    o2 = observe_task(day=0, hour=9, catalog=cat, collaboration=CollaborationType.FREE_FORM,
+                      task=t2)
+    assert o2.task_text is None  # Type 2: video only
+    assert (o2.activity, o2.interacted, o2.held_object) == ("read", target.id, obj.id)
+
+
+def test_perception_from_scene_reads_what_moved():
+    from pact_drake.catalog import resting_pose
+    from pact_drake.perception import observe_scene
+    from pact_drake.world import CollaborationType, MotionClip
+
+    cat, kinds = _scene_and_kinds()
+    before = {o.id: resting_pose(cat, kinds, o.id)[0] for o in cat.objects}
+    obj = cat.objects[0]
+    target = next(r for r in cat.receptacles if r.id != obj.receptacle and r.clearance is None)
+    after = dict(before)
+    after[obj.id] = (target.center[0], target.center[1],
+                     target.center[2] + kinds[obj.kind].size[2] / 2)
+    after[cat.objects[1].id] = tuple(x + 0.005 for x in before[cat.objects[1].id])  # jitter
+    room = next(r for r in cat.rooms if r.id == target.room)
+    cx, cy = [(a + b) / 2 for a, b in zip(room.box_min, room.box_max, strict=True)]
+    clip = MotionClip("pick_place", (0.0, 1.0), ((0, 0, 0.9, 0), (cx, cy, 0.9, 0)),
+                      ((0.0,) * 14, (0.0,) * 14), object_id=obj.id)
+    o = observe_scene(day=1, hour=10, catalog=cat, kinds=kinds,
+                      collaboration=CollaborationType.PICK_PLACE, before=before, after=after,
+                      clip=clip, activity="pick_place", task_text="move it")
+    assert (o.moved_object, o.moved_from, o.moved_to) == (obj.id, obj.receptacle, target.id)
+    assert o.person_room == target.room and o.task_text == "move it"
+    assert o.person_xy == (cx, cy)

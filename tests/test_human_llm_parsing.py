@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from human_fixtures import small_catalog
+from llm_fixtures import llm_server  # noqa: F401  (session fixture)
 
 from human.llm_person import LLMResponseError, parse_need_response
 from human.vocabulary import load_vocabulary
@@ -64,3 +65,26 @@ def test_type2_motion_repair_and_garbage():
     assert any("motion 'sip'" in r for r in got.repairs)
     with pytest.raises(LLMResponseError, match="no JSON"):
         parse("I would like to rest now.")
+
+
+@pytest.mark.llm
+@pytest.mark.slow
+def test_llm_person_with_a_real_server_then_replays_from_cache(llm_server, tmp_path):  # noqa: F811
+    """End to end on SmolLM2 (tiny: its replies are often repaired or rejected)."""
+    from human.grounding import is_reachable
+    from human.llm_person import LLMHuman
+    from human.profiles import load_profile
+
+    profile = load_profile("person_01")
+    live = LLMHuman(profile, 0, base_url=llm_server.base_url, model=llm_server.model_id,
+                    cache_dir=tmp_path, max_tokens=200)  # fmt: skip
+    needs = [live.need_at(0, h, CAT, CollaborationType.PICK_PLACE) for h in (9, 10)]
+    assert len(list(tmp_path.glob("*.json"))) == 2
+    for need in needs:
+        assert len(need.tasks) == 3 and VOCAB.has(need.intent.id)
+        for t in need.tasks:
+            assert CAT.object(t.object_id).receptacle != t.receptacle
+            assert is_reachable(CAT.receptacle(t.receptacle))
+    replay = LLMHuman(profile, 0, base_url=None, model=llm_server.model_id, cache_dir=tmp_path,
+                      max_tokens=200)  # fmt: skip
+    assert [replay.need_at(0, h, CAT, CollaborationType.PICK_PLACE) for h in (9, 10)] == needs

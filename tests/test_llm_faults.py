@@ -46,8 +46,9 @@ def test_server_stopped_mid_run():
 
     server = LlamaServer().start()
     try:
-        backend = OpenAIBackend(base_url=server.base_url, timeout_s=120.0, max_retries=1,
-                                backoff_s=0.05)
+        backend = OpenAIBackend(
+            base_url=server.base_url, timeout_s=120.0, max_retries=1, backoff_s=0.05
+        )
         config = PromptingConfig(decision_max_tokens=12)
         policies = _policies("ASK-ZeroShot", backend, config)
         specs = synthetic_day(7)[:6]
@@ -72,8 +73,9 @@ def test_server_stopped_mid_run():
 
 def test_answer_past_the_timeout(llm_server):  # noqa: F811
     slow = OpenAIBackend(base_url=llm_server.base_url, timeout_s=0.05, max_retries=0)
-    long_answer = ChatRequest(messages=({"role": "user", "content": "Write a long story."},),
-                              max_tokens=64)
+    long_answer = ChatRequest(
+        messages=({"role": "user", "content": "Write a long story."},), max_tokens=64
+    )
     with pytest.raises(BackendError, match="did not answer") as err:
         slow.complete(long_answer)
     assert err.value.kind == "timeout" and llm_server.base_url in str(err.value)

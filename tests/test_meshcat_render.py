@@ -112,3 +112,25 @@ def test_view_of_a_non_run_directory_is_an_error(tmp_path, capsys):
     add_view_arguments(parser)
     assert view_command(parser.parse_args([str(tmp_path)])) == 2
     assert "not a run directory" in capsys.readouterr().err
+
+
+def test_day_recordings_hold_all_steps_of_a_day(tmp_path):
+    from logging_fixtures import ready_trajectory
+
+    from pact_drake.episode_logger import EpisodeLogger
+    from pact_drake.station import build_station
+
+    sc = scenario()
+    logger = EpisodeLogger(tmp_path, LoggingConfig(mcap=False, record="day"))
+    station = build_station(sc, **logger.station_kwargs())
+    logger.on_station(station)
+    for index, (day, hour) in enumerate([(0, 9), (0, 10), (1, 9)]):
+        logger.on_step_start(index, day, hour)
+        station.command_trajectory(ready_trajectory(station, duration=0.4))
+        station.advance(0.5)
+        logger.on_step_end(hand_record(step=index, day=day))
+        assert len(logger.recordings) == day  # a day's file is written when it is over
+    logger.close()
+    assert [p.name for p in logger.recordings] == ["day_00.html", "day_01.html"]
+    assert all(p.stat().st_size > 100_000 for p in logger.recordings)
+    assert logger.mcap_path is None and not list(tmp_path.glob("*.mcap"))

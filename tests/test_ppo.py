@@ -17,6 +17,17 @@ from reasoning.policies.rewards import ask_reward
 COSTS = SimpleNamespace(c_ask=0.3, c_err=1.0)
 
 
+@pytest.fixture(autouse=True)
+def _one_torch_thread():
+    """Tiny networks: one thread is fastest and avoids contention on shared CPUs."""
+    import torch
+
+    n = torch.get_num_threads()
+    torch.set_num_threads(1)
+    yield
+    torch.set_num_threads(n)
+
+
 def test_gae_matches_hand_computation():
     r = torch.tensor([1.0, -1.0, 0.7, 1.0])
     v = torch.tensor([0.5, 0.2, -0.1, 0.3])
@@ -72,7 +83,6 @@ def _greedy_accuracy(policy: AskRLPolicy, x: np.ndarray, y: np.ndarray) -> float
 
 def test_ppo_learns_toy_ask_problem():
     """Ask iff feature 0 > 0 is optimal (P(needed) is 0 or 1 on each side of 0)."""
-    torch.set_num_threads(1)
     policy = AskRLPolicy("intent", 0, COSTS)
     x, y = _toy(0, 80 * 12)
     x_test, y_test = _toy(1, 400)

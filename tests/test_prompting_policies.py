@@ -32,8 +32,9 @@ TEST_CONFIG = PromptingConfig(decision_max_tokens=16, step_max_tokens=24, score_
 
 
 def _ctx(spec, budget_left=3, budget_total=4):
-    return AskContext(spec.stage, spec.state, spec.candidates, budget_left, budget_total,
-                      spec.final_intents)
+    return AskContext(
+        spec.stage, spec.state, spec.candidates, budget_left, budget_total, spec.final_intents
+    )
 
 
 # ------------------------------------------------------------------- parsers
@@ -59,8 +60,10 @@ def test_parse_decision_is_strict(text, stage, expected):
 
 
 def test_step_parsers():
-    assert parse_prefixed("Selected sub question: Is budget left?", "Selected sub question") \
+    assert (
+        parse_prefixed("Selected sub question: Is budget left?", "Selected sub question")
         == "Is budget left?"
+    )
     assert parse_prefixed("**Focus**: x", "Focus") is None  # markup inside the label
     assert parse_prefixed("noise\nFocus - profile fit\n", "Focus") == "profile fit"
     assert parse_numbered("Q1: a\nQ3: c", "Q", 3) == ["a", None, "c"]
@@ -118,8 +121,11 @@ def _expected_calls(name: str, info: dict) -> set[int]:
     if name == "ASK-ToT":
         return {13}
     # UoT: 9 calls per turn; early stop after turn 1 (9) or 2 (18), else + resolve (19).
-    return {9} if info.get("early_stop") and len(info["reductions"]) == 1 else (
-        {18} if info.get("early_stop") else {19})
+    return (
+        {9}
+        if info.get("early_stop") and len(info["reductions"]) == 1
+        else ({18} if info.get("early_stop") else {19})
+    )
 
 
 def _run_policy_day(name: str, base_url: str, tmp_path=None):
@@ -191,7 +197,8 @@ def test_same_seed_same_decisions(llm_server):  # noqa: F811
     backend = OpenAIBackend(base_url=llm_server.base_url, timeout_s=300.0)
     specs = synthetic_day(4)[:4]
     cls = PROMPTING_POLICIES["ASK-ZeroShot"]
-    runs = [run_day({st: cls(st, 9, TEST_CONFIG, backend) for st in Stage.ALL}, specs)
-            for _ in range(2)]
+    runs = [
+        run_day({st: cls(st, 9, TEST_CONFIG, backend) for st in Stage.ALL}, specs) for _ in range(2)
+    ]
     for (_, a, _), (_, b, _) in zip(*runs, strict=True):
         assert a.ask == b.ask and a.info["trace"] == b.info["trace"]

@@ -107,7 +107,9 @@ class ChatResponse:
         logprobs = None
         if lp is not None:
             logprobs = tuple(
-                TokenLogprob(t["token"], float(t["logprob"]), tuple((a, float(b)) for a, b in t["top"]))
+                TokenLogprob(
+                    t["token"], float(t["logprob"]), tuple((a, float(b)) for a, b in t["top"])
+                )
                 for t in lp
             )
         return ChatResponse(
@@ -161,15 +163,23 @@ class CachedBackend:
         if mode not in CACHE_MODES:
             raise ValueError(f"CachedBackend mode must be one of {CACHE_MODES}, got {mode!r}")
         if inner is None and (mode != "replay_only" or model_id is None):
-            raise ValueError("CachedBackend without an inner backend needs replay_only and model_id")
+            raise ValueError(
+                "CachedBackend without an inner backend needs replay_only and model_id"
+            )
         self.inner = inner
         self.mode = mode
         self.directory = Path(directory)
         self.directory.mkdir(parents=True, exist_ok=True)
-        self.model_id = model_id if model_id is not None else inner.model_id  # type: ignore[union-attr]
+        self._model_id = model_id  # None: asked of ``inner`` on first use (no call here)
         self.supports_vision = bool(getattr(inner, "supports_vision", False))
         self.hits = 0
         self.misses = 0
+
+    @property
+    def model_id(self) -> str:
+        if self._model_id is None:
+            self._model_id = self.inner.model_id  # type: ignore[union-attr]
+        return self._model_id
 
     def _path(self, key: str) -> Path:
         return self.directory / key[:2] / f"{key}.json"
@@ -193,7 +203,11 @@ class CachedBackend:
             )
         response = self.inner.complete(request)
         self.misses += 1
-        record = {"model": self.model_id, "request": request.to_json(), "response": response.to_json()}
+        record = {
+            "model": self.model_id,
+            "request": request.to_json(),
+            "response": response.to_json(),
+        }
         path.parent.mkdir(parents=True, exist_ok=True)
         fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".tmp")
         with os.fdopen(fd, "w", encoding="utf-8") as f:
@@ -235,10 +249,13 @@ class CallCounter:
 
     def __init__(self, inner: ChatBackend) -> None:
         self.inner = inner
-        self.model_id = inner.model_id
         self.supports_vision = bool(getattr(inner, "supports_vision", False))
         self.stats = CallStats()
         self._lock = threading.Lock()
+
+    @property
+    def model_id(self) -> str:
+        return self.inner.model_id
 
     def reset(self) -> None:
         with self._lock:

@@ -44,7 +44,8 @@ def llama_cpp_available() -> bool:
 PATCH_SOURCE = """
 import os
 import llama_cpp.llama_cpp as _lc
-if os.environ.get("PACT_LLAMA_EXTRA_BUFTS", "0") != "1" and not getattr(_lc, "_pact_patched", False):
+_keep = os.environ.get("PACT_LLAMA_EXTRA_BUFTS", "0") == "1"
+if not _keep and not getattr(_lc, "_pact_patched", False):
     _orig_params = _lc.llama_model_default_params
     def _plain_buffer_params():
         params = _orig_params()
@@ -60,9 +61,12 @@ def use_plain_cpu_buffers() -> None:
     exec(compile(PATCH_SOURCE, "pact_llama_patch", "exec"), {})
 
 
-SERVER_BOOT = PATCH_SOURCE + """
+SERVER_BOOT = (
+    PATCH_SOURCE
+    + """
 import sys
 from llama_cpp.server.__main__ import main
 sys.argv[0] = "llama_cpp.server"
 main()
 """
+)

@@ -42,7 +42,9 @@ class OpenAIBackend:
         if overrides:
             cfg = OpenAIBackendConfig(**{**cfg.__dict__, **overrides})
         self.config = cfg
-        self.base_url = (cfg.base_url or os.environ.get("PACT_LLM_BASE_URL") or DEFAULT_BASE_URL).rstrip("/")
+        self.base_url = (
+            cfg.base_url or os.environ.get("PACT_LLM_BASE_URL") or DEFAULT_BASE_URL
+        ).rstrip("/")
         self._model = cfg.model or os.environ.get("PACT_LLM_MODEL") or None
         api_key = cfg.api_key or os.environ.get("PACT_LLM_API_KEY") or "EMPTY"
         vision = cfg.vision
@@ -66,7 +68,11 @@ class OpenAIBackend:
         def list_models() -> str:
             models = self._client.models.list().data
             if not models:
-                raise BackendError(f"LLM server at {self.base_url} lists no models", url=self.base_url, kind="model")
+                raise BackendError(
+                    f"LLM server at {self.base_url} lists no models",
+                    url=self.base_url,
+                    kind="model",
+                )
             return models[0].id
 
         return self._with_retries(list_models, what="list models")
@@ -94,7 +100,9 @@ class OpenAIBackend:
             reply = self._client.chat.completions.create(**kwargs)
             latency = time.perf_counter() - t0
             if not reply.choices:
-                raise BackendError(f"LLM server at {self.base_url} returned no choices", url=self.base_url)
+                raise BackendError(
+                    f"LLM server at {self.base_url} returned no choices", url=self.base_url
+                )
             choice = reply.choices[0]
             usage = reply.usage
             return ChatResponse(
@@ -161,7 +169,9 @@ class OpenAIBackend:
                 "Start one (python -m reasoning.backends.server) or set PACT_LLM_BASE_URL."
             )
         else:
-            message = f"LLM server at {self.base_url} failed the {what} ({tries} tries): {_short(last)}"
+            message = (
+                f"LLM server at {self.base_url} failed the {what} ({tries} tries): {_short(last)}"
+            )
         raise BackendError(message, url=self.base_url, kind=kind) from last
 
 

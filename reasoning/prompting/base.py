@@ -51,8 +51,15 @@ class PromptingConfig:
     trace_chars: int = 160  # characters per step kept in info["trace"]
 
     def __post_init__(self) -> None:
-        for name in ("decision_max_tokens", "step_max_tokens", "score_max_tokens", "turns",
-                     "depth", "breadth", "uot_checks"):
+        for name in (
+            "decision_max_tokens",
+            "step_max_tokens",
+            "score_max_tokens",
+            "turns",
+            "depth",
+            "breadth",
+            "uot_checks",
+        ):
             if getattr(self, name) < 1:
                 raise ValueError(f"PromptingConfig.{name} must be >= 1, got {getattr(self, name)}")
 
@@ -92,8 +99,9 @@ class PromptingPolicy(AskPolicy):
     name = "prompting"
     max_calls = 1  # per decision under the default config (the paper's table)
 
-    def __init__(self, stage: str, seed: int, config: Any = None, backend: ChatBackend | None = None
-                 ) -> None:
+    def __init__(
+        self, stage: str, seed: int, config: Any = None, backend: ChatBackend | None = None
+    ) -> None:
         if stage not in (*Stage.ALL, "any"):
             raise ValueError(f"{type(self).__name__}: stage must be one of {Stage.ALL} or 'any'")
         if backend is None:
@@ -113,8 +121,14 @@ class PromptingPolicy(AskPolicy):
         if self.stage != "any" and ctx.stage != self.stage:
             raise ValueError(f"{self.name} policy built for stage {self.stage!r} got {ctx.stage!r}")
         self.counter.reset()
-        self._decision = {"ctx": ctx, "index": 0, "parse_failures": 0, "raw": [], "trace": [],
-                          "probability": None}
+        self._decision = {
+            "ctx": ctx,
+            "index": 0,
+            "parse_failures": 0,
+            "raw": [],
+            "trace": [],
+            "probability": None,
+        }
         t0 = time.perf_counter()
         fallback = None
         error = None
@@ -126,8 +140,14 @@ class PromptingPolicy(AskPolicy):
             ask = None
             fallback = "backend_error"
             error = str(exc)
-            log.warning("%s (%s stage, day %d %02d:00): %s", self.name, ctx.stage,
-                        ctx.state.day, ctx.state.hour, exc)
+            log.warning(
+                "%s (%s stage, day %d %02d:00): %s",
+                self.name,
+                ctx.stage,
+                ctx.state.day,
+                ctx.state.hour,
+                exc,
+            )
         if ask is None:
             ask = fallback_ask(ctx, self.config.fallback_threshold)
         d = self._decision
@@ -157,13 +177,17 @@ class PromptingPolicy(AskPolicy):
     def _system(self, ctx: AskContext) -> str:
         return system_message(ctx, self.config.limits)
 
-    def _call(self, step: str, user: str, max_tokens: int, *, examples: tuple = (),
-              logprobs: bool = False) -> ChatResponse:
+    def _call(
+        self, step: str, user: str, max_tokens: int, *, examples: tuple = (), logprobs: bool = False
+    ) -> ChatResponse:
         """One LLM call: the shared system prefix, optional example turns, then ``user``."""
         d = self._decision
         ctx: AskContext = d["ctx"]
-        messages = [{"role": "system", "content": self._system(ctx)}, *examples,
-                    {"role": "user", "content": user}]
+        messages = [
+            {"role": "system", "content": self._system(ctx)},
+            *examples,
+            {"role": "user", "content": user},
+        ]
         request = ChatRequest(
             messages=tuple(messages),
             temperature=self.config.temperature,
@@ -184,13 +208,15 @@ class PromptingPolicy(AskPolicy):
         d["raw"].append({"step": step, "text": text[: self.config.raw_chars]})
         log.info("%s: unparseable %s answer: %r", self.name, step, text[:120])
 
-    def _final_decision(self, step: str, user: str, *, examples: tuple = (),
-                        logprobs: bool = False) -> bool | None:
+    def _final_decision(
+        self, step: str, user: str, *, examples: tuple = (), logprobs: bool = False
+    ) -> bool | None:
         """The Ask/NoAsk call shared by every policy; None if unparseable."""
         ctx: AskContext = self._decision["ctx"]
         want_lp = logprobs and self.config.use_logprobs
-        response = self._call(step, user, self.config.decision_max_tokens, examples=examples,
-                              logprobs=want_lp)
+        response = self._call(
+            step, user, self.config.decision_max_tokens, examples=examples, logprobs=want_lp
+        )
         ask = parse_decision(response.text, ctx.stage)
         if ask is None:
             self._failed(step, response.text)

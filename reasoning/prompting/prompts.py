@@ -101,7 +101,9 @@ def render_state(ctx: AskContext, limits: PromptLimits = PromptLimits()) -> str:
         lines.append(f"5. Candidate {kind} and classifier predictions:")
         for i, c in enumerate(cands, 1):
             verdict = "Yes" if c.kept else "No"
-            lines.append(f"   {i}. {_clip(describe_candidate(c.candidate), n)}: {verdict} ({c.score:.2f})")
+            lines.append(
+                f"   {i}. {_clip(describe_candidate(c.candidate), n)}: {verdict} ({c.score:.2f})"
+            )
     else:
         lines.append(f"5. Candidate {kind}: none")
     used = ctx.budget_total - ctx.budget_left
@@ -113,7 +115,7 @@ def decision_rule(stage: str) -> str:
     what = "true intent" if stage == Stage.INTENT else "needed tasks"
     return (
         f'Rule: answer "{NO_ASK_SENTENCE}" if the Yes predictions agree with each other and '
-        f"with the person's context and are enough to act on. Answer \"{ASK_SENTENCE[stage]}\" "
+        f'with the person\'s context and are enough to act on. Answer "{ASK_SENTENCE[stage]}" '
         f"if the predictions conflict, do not fit the person, or leave no reliable {what}. "
         "Answer with that one sentence only."
     )
@@ -176,7 +178,8 @@ def tot_generate(depth: int, path: list[str], siblings: list[str]) -> str:
     avoid = f" It must differ from: {'; '.join(siblings)}." if siblings else ""
     return (
         f"{records_block('Reasoning path', path)}\n"
-        f"Depth {depth}: propose one new aspect of the state to analyze for the ask decision.{avoid}\n"
+        f"Depth {depth}: propose one new aspect of the state to analyze for the ask "
+        f"decision.{avoid}\n"
         "Output exactly: Focus: <aspect>"
     )
 
@@ -208,7 +211,8 @@ def uot_generate(records: list[str], remaining: tuple[str, ...]) -> str:
         f"Decisions still possible: {', '.join(remaining)}.\n"
         "Write 3 different verification questions that would show whether the robot must ask "
         "or must not ask: one on hard limits (ask count, time), one on profile and trait fit, "
-        "one on prediction consistency.\nOutput exactly:\nQ1: <question>\nQ2: <question>\nQ3: <question>"
+        "one on prediction consistency.\nOutput exactly:\n"
+        "Q1: <question>\nQ2: <question>\nQ3: <question>"
     )
 
 
@@ -230,7 +234,8 @@ def uot_estimate(check: str, predicted: str, remaining: tuple[str, ...]) -> str:
 def uot_execute(check: str) -> str:
     return (
         f"Verification question: {check}\n"
-        "Carry out this check on the state now: give the evidence and the result in two short sentences."
+        "Carry out this check on the state now: give the evidence and the result in two "
+        "short sentences."
     )
 
 

@@ -25,14 +25,18 @@ class ToTPolicy(PromptingPolicy):
         scores: list[list[int]] = []
         for depth in range(1, cfg.depth + 1):
             branches: list[tuple[int, str]] = []
+            focuses: list[str] = []
             for _ in range(cfg.breadth):
-                siblings = [b for _, b in branches]
-                g = self._call("generate", P.tot_generate(depth, path, [s[:80] for s in siblings]),
-                               cfg.step_max_tokens)
+                g = self._call(
+                    "generate",
+                    P.tot_generate(depth, path, [f[:80] for f in focuses]),
+                    cfg.step_max_tokens,
+                )
                 focus = parse_prefixed(g.text, "Focus")
                 if focus is None:
                     self._failed("generate", g.text)
                     focus = " ".join(g.text.split())[:120] or "consistency of the predictions"
+                focuses.append(focus)
                 a = self._call("analyze", P.tot_analyze(focus), cfg.step_max_tokens)
                 analysis = " ".join(a.text.split())
                 s = self._call("score", P.tot_score(focus, analysis), cfg.score_max_tokens)

@@ -39,14 +39,17 @@ class UoTPolicy(PromptingPolicy):
             checks = parse_numbered(g.text, "Q", cfg.uot_checks)
             if any(c is None for c in checks):
                 self._failed("generate", g.text)
-            checks = [c if c is not None else DEFAULT_CHECKS[i % len(DEFAULT_CHECKS)]
-                      for i, c in enumerate(checks)]
+            checks = [
+                c if c is not None else DEFAULT_CHECKS[i % len(DEFAULT_CHECKS)]
+                for i, c in enumerate(checks)
+            ]
             reductions = []
             for check in checks:
                 sim = self._call("simulate", P.uot_simulate(check), cfg.step_max_tokens)
                 predicted = " ".join(sim.text.split())
-                est = self._call("estimate", P.uot_estimate(check, predicted, remaining),
-                                 cfg.decision_max_tokens)
+                est = self._call(
+                    "estimate", P.uot_estimate(check, predicted, remaining), cfg.decision_max_tokens
+                )
                 after = parse_remaining(est.text)
                 if after is None:
                     self._failed("estimate", est.text)
@@ -58,7 +61,9 @@ class UoTPolicy(PromptingPolicy):
             check = checks[best]
             ex = self._call("execute", P.uot_execute(check), cfg.step_max_tokens)
             result = " ".join(ex.text.split())
-            up = self._call("update", P.uot_update(check, result, remaining), cfg.decision_max_tokens)
+            up = self._call(
+                "update", P.uot_update(check, result, remaining), cfg.decision_max_tokens
+            )
             after = parse_remaining(up.text)
             if after is None:
                 self._failed("update", up.text)

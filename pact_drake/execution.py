@@ -1,0 +1,482 @@
+"""Physical assistance execution: plan a goal completely, then run it in the station.
+
+For each goal (pick_place, or bring_to_person: both carry ``object_id`` to
+``receptacle``) the executor plans, in the planning world (planners.collision)
+mirroring the station's current state: the pick standoff and grasp IK, the
+place spot, standoff and IK, then the motions: navigate (arm stowed), open,
+pre-grasp, approach, close, lift, carry posture, transport (navigate holding),
+pre-place, lower, release, retreat, stow, each timed by TOPP-RA and densely
+collision-checked. Only a complete plan is executed, so a planning failure
+(no_ik, planning_timeout, unreachable, not_found) leaves the robot where it
+was, stowed and collision-free.
+
+Fidelity ``physics``: the station's PD actuators track each trajectory under
+contact dynamics; at grasp the fingers close on the object and a SAP weld
+constraint (one per object and grasp candidate, added before Finalize by
+:func:`add_grasp_welds`) is activated, and deactivated at release, after which
+the object settles physically. Fidelity ``kinematic``: the robot's
+configuration is set along the same trajectories and the object moves with
+the gripper, no dynamics. Either way the outcome is judged from the final
+state: the object rests on the target surface (catalog.receptacle_under),
+upright within a tolerance, not moving.
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+from pydrake.math import RigidTransform, RollPitchYaw
+from pydrake.multibody.plant import MultibodyPlant
+from pydrake.trajectories import PiecewisePolynomial
+
+from pact_drake.catalog import receptacle_under
+from pact_drake.world import Assistance, Goal, GoalOutcome, Outcome
+from planners.arm import ArmPlanner
+from planners.base import BasePlanner
+from planners.collision import PlanningWorld
+from planners.config import PlanningConfig
+from planners.fetch_model import load_fetch_model
+from planners.grasp import GraspFailure, GraspPlanner, PickPlan, PlacePlan, upright_error
+from planners.grasp_geometry import grasp_candidates
+from planners.ompl_util import InvalidEndpoint, PlanningTimeout
+from planners.retime import RetimeError
+
+log = logging.getLogger(__name__)
+
+FIDELITIES = ("physics", "kinematic")
+_WELD_REGISTRY: dict[int, dict[tuple[str, str], object]] = {}
+
+
+# --------------------------------------------------------------------------
+# Station hook: one SAP weld per object and grasp candidate
+# --------------------------------------------------------------------------
+
+
+def add_grasp_welds(plant: MultibodyPlant, handles) -> dict[tuple[str, str], object]:
+    """``before_finalize`` hook: weld constraints gripper <-> object, one per grasp.
+
+    A SAP weld's relative pose is fixed when it is created (Drake 1.51 has no
+    setter), so the grasp candidates are discrete (planners.grasp_geometry) and
+    each gets its own constraint, pinning the object at X_GO in the grasp frame.
+    All start active (Drake's default); :class:`AssistanceExecutor` deactivates
+    them in the station's context before anything is simulated.
+    """
+    fetch = handles.fetch
+    gripper = plant.GetBodyByName("gripper_link", fetch)
+    X_gripper_G = plant.GetFrameByName("grasp_frame", fetch).GetFixedPoseInBodyFrame()
+    welds: dict[tuple[str, str], object] = {}
+    for obj in handles.catalog.objects:
+        kind = handles.kinds[obj.kind]
+        body = plant.get_body(handles.scene.object_bodies[obj.id])
+        for cand in grasp_candidates(kind):
+            X_AP = X_gripper_G.multiply(cand.X_OG.inverse())
+            welds[(obj.id, cand.name)] = plant.AddWeldConstraint(
+                gripper, X_AP, body, RigidTransform()
+            )
+    _WELD_REGISTRY[id(plant)] = welds
+    return welds
+
+
+def build_assistance_station(scenario, **kwargs):
+    """``build_station`` with the grasp welds added (and switched off)."""
+    from pact_drake.station import build_station
+
+    station = build_station(scenario, before_finalize=add_grasp_welds, **kwargs)
+    deactivate_welds(station)
+    return station
+
+
+def deactivate_welds(station) -> dict[tuple[str, str], object]:
+    welds = _WELD_REGISTRY.get(id(station.plant), {})
+    ctx = station.plant_context()
+    for cid in welds.values():
+        station.plant.SetConstraintActiveStatus(ctx, cid, False)
+    return welds
+
+
+# --------------------------------------------------------------------------
+# Plans
+# --------------------------------------------------------------------------
+
+
+@dataclass
+class Segment:
+    """One timed motion of the Fetch (full q), with what happens after it."""
+
+    name: str
+    trajectory: PiecewisePolynomial
+    event: str | None = None  # "grasp" | "release" | None
+
+    @property
+    def duration(self) -> float:
+        return self.trajectory.end_time() - self.trajectory.start_time()
+
+
+@dataclass
+class GoalPlan:
+    goal: Goal
+    pick: PickPlan
+    place: PlacePlan
+    segments: list[Segment]
+    timings: dict[str, float] = field(default_factory=dict)
+
+    @property
+    def duration(self) -> float:
+        return sum(s.duration for s in self.segments)
+
+
+class GoalFailure(RuntimeError):
+    def __init__(self, reason: str, message: str) -> None:
+        self.reason = reason
+        super().__init__(message)
+
+
+def expand(
+    sub: PiecewisePolynomial, indices: np.ndarray, q_template: np.ndarray
+) -> PiecewisePolynomial:
+    """A full-q trajectory moving ``indices`` along ``sub``, the rest fixed at the template.
+
+    Cubic Hermite through the sub-trajectory's knots with its values and
+    derivatives: exact for cubic pieces.
+    """
+    breaks = np.asarray(sub.get_segment_times())
+    n = len(q_template)
+    Q = np.tile(np.asarray(q_template, float).reshape(n, 1), (1, len(breaks)))
+    V = np.zeros((n, len(breaks)))
+    for k, t in enumerate(breaks):
+        Q[indices, k] = sub.value(t).ravel()
+        V[indices, k] = sub.EvalDerivative(t, 1).ravel()
+    return PiecewisePolynomial.CubicHermite(breaks, Q, V)
+
+
+def _linear(q0: np.ndarray, q1: np.ndarray, duration: float) -> PiecewisePolynomial:
+    """A smooth rest-to-rest motion (cubic) from q0 to q1 (gripper motions)."""
+    zero = np.zeros((len(q0), 1))
+    return PiecewisePolynomial.CubicWithContinuousSecondDerivatives(
+        [0.0, duration], np.column_stack([q0, q1]), zero, zero
+    )
+
+
+# --------------------------------------------------------------------------
+# The executor
+# --------------------------------------------------------------------------
+
+
+class AssistanceExecutor:
+    """Plans and executes assistance goals in a station.
+
+    Args:
+        station: a built station (``build_assistance_station`` adds the grasp
+            welds physics fidelity needs; without them physics fidelity carries
+            the object kinematically and says so in the log).
+        config: planning settings.
+        seed: every random choice (IK restarts, place spots, OMPL) derives from it.
+        fidelity: "physics" or "kinematic".
+    """
+
+    def __init__(
+        self, station, config: PlanningConfig, seed: int, fidelity: str = "physics"
+    ) -> None:
+        if fidelity not in FIDELITIES:
+            raise ValueError(f"unknown fidelity '{fidelity}' (expected one of {FIDELITIES})")
+        self.station = station
+        self.config = config
+        self.seed = int(seed)
+        self.fidelity = fidelity
+        self.model = load_fetch_model()
+        self.world = PlanningWorld(station.catalog, station.kinds, config)
+        self.welds = deactivate_welds(station)
+        if fidelity == "physics" and not self.welds:
+            log.warning(
+                "station has no grasp welds (build it with build_assistance_station); "
+                "physics fidelity will carry objects kinematically"
+            )
+        self.goal_count = 0
+        self.last_plan: GoalPlan | None = None
+        self.last_timings: dict[str, float] = {}
+
+    # ------------------------------------------------------------ public
+
+    def execute(self, assistance: Assistance) -> Outcome:
+        """Execute every goal in turn; a failed goal never stops the others."""
+        outcomes = [self.execute_goal(g) for g in assistance.goals]
+        return Outcome(fidelity=self.fidelity, goals=tuple(outcomes))
+
+    def execute_goal(self, goal: Goal) -> GoalOutcome:
+        """Plan and execute one goal; failures become a GoalOutcome with a reason."""
+        started = time.perf_counter()
+        self.goal_count += 1
+        key = f"goal{self.goal_count}:{goal.object_id}->{goal.receptacle}"
+        self.last_timings = {}
+        try:
+            self._check_goal(goal)
+            self._sync_world()
+            plan = self.plan_goal(goal, key)
+        except GoalFailure as exc:
+            return self._failed(goal, exc.reason, started, str(exc))
+        self.last_plan = plan
+        plan_time = time.perf_counter() - started
+        reason = self._run(plan)
+        ok, judged, p, rpy = self._judge(goal)
+        if reason == "ok":
+            reason = judged
+        wall = time.perf_counter() - started
+        self.last_timings.update(plan.timings, plan_s=plan_time, execute_s=wall - plan_time)
+        return GoalOutcome(
+            goal=goal,
+            success=ok and reason == "ok",
+            reason=reason,
+            final_position=p,
+            final_rpy=rpy,
+            plan_time_s=plan_time,
+            trajectory_duration_s=plan.duration,
+            wall_time_s=wall,
+        )
+
+    # ------------------------------------------------------------ planning
+
+    def _check_goal(self, goal: Goal) -> None:
+        cat = self.station.catalog
+        if goal.kind not in ("pick_place", "bring_to_person"):
+            raise GoalFailure("not_found", f"unknown goal kind '{goal.kind}'")
+        if goal.object_id not in {o.id for o in cat.objects}:
+            raise GoalFailure("not_found", f"scene '{cat.name}' has no object '{goal.object_id}'")
+        if goal.receptacle not in {r.id for r in cat.receptacles}:
+            raise GoalFailure(
+                "not_found", f"scene '{cat.name}' has no receptacle '{goal.receptacle}'"
+            )
+
+    def _sync_world(self) -> None:
+        w = self.world
+        if w.held is not None:
+            w.detach(w.object_pose(w.held.object_id))
+        w.sync_from(self.station.plant, self.station.plant_context())
+        w.set_person_positions(self.station.person_positions())
+
+    def plan_goal(self, goal: Goal, key: str) -> GoalPlan:
+        """The full plan of one goal (raises GoalFailure with the reason)."""
+        w, m, cfg = self.world, self.model, self.config
+        rng = np.random.default_rng(np.random.SeedSequence([self.seed, _stable_hash(key)]))
+        grasp = GraspPlanner(w, cfg, rng)
+        arm = ArmPlanner(w, cfg, self.seed)
+        base = BasePlanner(w, cfg, self.seed)
+        timings = {"ik_s": 0.0, "base_plan_s": 0.0, "arm_plan_s": 0.0, "retime_s": 0.0}
+        segments: list[Segment] = []
+        q = self.station.fetch_positions()
+
+        def add_arm(plan, q_from: np.ndarray, name: str, event: str | None = None) -> np.ndarray:
+            timings["arm_plan_s"] += plan.plan_time_s - plan.timed.compute_time_s
+            timings["retime_s"] += plan.timed.compute_time_s
+            segments.append(
+                Segment(name, expand(plan.timed.trajectory, m.arm_torso, q_from), event)
+            )
+            q_to = np.array(q_from, float)
+            q_to[m.arm_torso] = plan.path[-1]
+            return q_to
+
+        def add_base(plan, q_from: np.ndarray, name: str) -> np.ndarray:
+            timings["base_plan_s"] += plan.plan_time_s - plan.timed.compute_time_s
+            timings["retime_s"] += plan.timed.compute_time_s
+            segments.append(Segment(name, expand(plan.timed.trajectory, m.base, q_from)))
+            q_to = np.array(q_from, float)
+            q_to[m.base] = plan.path[-1]
+            return q_to
+
+        def add_gripper(q_from: np.ndarray, half_gap: float, name: str, event=None) -> np.ndarray:
+            q_to = m.with_gripper(q_from, half_gap)
+            segments.append(Segment(name, _linear(q_from, q_to, cfg.gripper_time_s), event))
+            return q_to
+
+        try:
+            # 0. stow first if the arm is out (e.g. after an earlier failure).
+            q_stow_here = m.with_gripper(m.with_base(m.stow, q[m.base]), 0.0)
+            if np.max(np.abs(q[m.arm_torso] - q_stow_here[m.arm_torso])) > 1e-3:
+                q = add_arm(arm.plan(q, [q_stow_here], f"{key}/stow first"), q, "stow first")
+            if np.max(np.abs(q[m.gripper])) > 1e-3:
+                q = add_gripper(q, 0.0, "close gripper")
+            t0 = time.perf_counter()
+            ik0 = grasp.ik.solve_time_s
+            pick = grasp.plan_pick(goal.object_id)
+            timings["ik_s"] += grasp.ik.solve_time_s - ik0
+            timings["pick_search_s"] = time.perf_counter() - t0
+            cand = pick.candidate
+            # 1. navigate to the pick standoff, arm stowed.
+            q = add_base(base.plan(q, pick.base, f"{key}/navigate"), q, "navigate")
+            # 2. open, pre-grasp, approach, close (grasp).
+            q = add_gripper(q, cand.open_half_gap, "open gripper")
+            q = add_arm(arm.plan(q, [pick.q_pregrasp], f"{key}/pre-grasp"), q, "pre-grasp")
+            with w.without_object(goal.object_id):
+                q = add_arm(arm.straight(q, pick.q_grasp, f"{key}/approach"), q, "approach")
+            q = add_gripper(q, cand.closed_half_gap, "close gripper", event="grasp")
+            # 3. lift (checked without the object: it only rises off its support).
+            with w.without_object(goal.object_id):
+                lift = arm.straight(
+                    q, m.with_gripper(pick.q_lift, cand.closed_half_gap), f"{key}/lift"
+                )
+            q = add_arm(lift, q, "lift")
+            w.attach(goal.object_id, pick.X_GO)
+            # 4. carry posture, transport, place.
+            t0 = time.perf_counter()
+            ik0 = grasp.ik.solve_time_s
+            place = grasp.plan_place(pick, goal.receptacle)
+            timings["ik_s"] += grasp.ik.solve_time_s - ik0
+            timings["place_search_s"] = time.perf_counter() - t0
+            q_carry = self._carry_posture(grasp, q, cand)
+            q = add_arm(arm.plan(q, [q_carry], f"{key}/carry"), q, "carry")
+            q = add_base(base.plan(q, place.base, f"{key}/transport"), q, "transport")
+            q = add_arm(arm.plan(q, [place.q_preplace], f"{key}/pre-place"), q, "pre-place")
+            q = add_arm(arm.straight(q, place.q_place, f"{key}/lower"), q, "lower")
+            # 5. release, retreat, stow.
+            w.detach(place.X_WO)
+            with w.without_object(goal.object_id):
+                q = add_gripper(q, cand.open_half_gap, "open gripper", event="release")
+                q = add_arm(arm.straight(q, place.q_retreat, f"{key}/retreat"), q, "retreat")
+            q_stow = m.with_gripper(m.with_base(m.stow, place.base), cand.open_half_gap)
+            q = add_arm(arm.plan(q, [q_stow], f"{key}/stow"), q, "stow")
+            q = add_gripper(q, 0.0, "close gripper")
+        except GraspFailure as exc:
+            raise GoalFailure(exc.reason, str(exc)) from exc
+        except PlanningTimeout as exc:
+            raise GoalFailure("planning_timeout", str(exc)) from exc
+        except InvalidEndpoint as exc:
+            raise GoalFailure("collision", str(exc)) from exc
+        except RetimeError as exc:
+            raise GoalFailure("collision", str(exc)) from exc
+        finally:
+            self._sync_world()
+        return GoalPlan(goal, pick, place, segments, timings)
+
+    def _carry_posture(self, grasp: GraspPlanner, q: np.ndarray, cand) -> np.ndarray:
+        """An arm posture holding the object close over the base (else: keep the lift pose)."""
+        m, w, cfg = self.model, self.world, self.config
+        x, y, yaw = q[m.base]
+        R_WB = RollPitchYaw(0, 0, yaw).ToRotationMatrix()
+        X_WG_now = w.X_WG(q)
+        # Keep the gripper's orientation relative to the base; bring it in and up.
+        for forward, height in ((0.3, cfg.carry_height_m), (0.3, 1.2), (0.4, cfg.carry_height_m)):
+            p = np.array([x, y, 0.0]) + R_WB.multiply(np.array([forward, 0.0, 0.0]))
+            p[2] = height
+            X = RigidTransform(X_WG_now.rotation(), p)
+            sol = grasp.ik.solve(X, q, [q, m.ready], accept=w.is_free)
+            if sol is not None:
+                return sol
+        return q
+
+    # ------------------------------------------------------------ execution
+
+    def _run(self, plan: GoalPlan) -> str:
+        st = self.station
+        held_weld = None
+        held_X_GO = None
+        for seg in plan.segments:
+            if self.fidelity == "physics":
+                st.command_trajectory(seg.trajectory)
+                st.advance(seg.duration + 0.05)
+                if held_X_GO is not None and held_weld is None:
+                    self._carry_kinematically(held_X_GO, plan.goal.object_id)
+                q_end = seg.trajectory.value(seg.trajectory.end_time()).ravel()
+                err = np.abs(st.fetch_positions() - q_end)
+                if (
+                    np.max(err[self.model.arm_torso]) > 0.05
+                    or np.max(err[self.model.base[:2]]) > 0.05
+                ):
+                    st.hold_fetch()
+                    return "collision"
+            else:
+                q_end = seg.trajectory.value(seg.trajectory.end_time()).ravel()
+                st.set_fetch_positions(q_end)
+                if held_X_GO is not None:
+                    st.set_object_pose(plan.goal.object_id, st.X_WG().multiply(held_X_GO))
+            if seg.event == "grasp":
+                held_X_GO = plan.pick.X_GO
+                X_WO = st.X_WG().multiply(held_X_GO)
+                if self.fidelity == "physics":
+                    # Put the object exactly at the weld's pose, then switch the weld on.
+                    st.set_object_pose(plan.goal.object_id, X_WO)
+                    held_weld = self.welds.get((plan.goal.object_id, plan.pick.candidate.name))
+                    if held_weld is not None:
+                        st.plant.SetConstraintActiveStatus(st.plant_context(), held_weld, True)
+                else:
+                    st.set_object_pose(plan.goal.object_id, X_WO)
+            elif seg.event == "release":
+                if self.fidelity == "physics":
+                    expected = st.X_WG().multiply(held_X_GO).translation()
+                    actual = st.object_pose(plan.goal.object_id).translation()
+                    if held_weld is not None:
+                        st.plant.SetConstraintActiveStatus(st.plant_context(), held_weld, False)
+                    if np.linalg.norm(expected - actual) > 0.03:
+                        return "slipped"
+                else:
+                    X = plan.place.X_WO
+                    p = X.translation() - np.array([0.0, 0.0, self.config.place_drop_m])
+                    st.set_object_pose(plan.goal.object_id, RigidTransform(X.rotation(), p))
+                held_X_GO = None
+                held_weld = None
+        if self.fidelity == "physics":
+            st.hold_fetch(
+                plan.segments[-1].trajectory.value(plan.segments[-1].trajectory.end_time()).ravel()
+            )
+            st.advance(self.config.settle_time_s)
+        return "ok"
+
+    def _carry_kinematically(self, X_GO: RigidTransform, object_id: str) -> None:
+        self.station.set_object_pose(object_id, self.station.X_WG().multiply(X_GO))
+
+    def _judge(self, goal: Goal) -> tuple[bool, str, tuple, tuple]:
+        st = self.station
+        X_WO = st.object_pose(goal.object_id)
+        p = X_WO.translation()
+        rpy = RollPitchYaw(X_WO.rotation()).vector()
+        half = st.object_half_height(goal.object_id)
+        rec = receptacle_under(st.catalog, tuple(p), half)
+        tilt = upright_error(X_WO)
+        body = st.object_body(goal.object_id)
+        v = st.plant.EvalBodySpatialVelocityInWorld(st.plant_context(), body).translational()
+        moving = self.fidelity == "physics" and float(np.linalg.norm(v)) > 0.05
+        final = (tuple(float(x) for x in p), tuple(float(x) for x in rpy))
+        if (
+            rec is None
+            or rec.id != goal.receptacle
+            or tilt > self.config.upright_tolerance_rad
+            or moving
+        ):
+            return False, "fell", *final
+        return True, "ok", *final
+
+    def _failed(self, goal: Goal, reason: str, started: float, message: str) -> GoalOutcome:
+        log.info(
+            "goal %s %s -> %s failed: %s (%s)",
+            goal.kind,
+            goal.object_id,
+            goal.receptacle,
+            reason,
+            message,
+        )
+        p = rpy = None
+        try:
+            X = self.station.object_pose(goal.object_id)
+            p = tuple(float(x) for x in X.translation())
+            rpy = tuple(float(x) for x in RollPitchYaw(X.rotation()).vector())
+        except (KeyError, RuntimeError):
+            pass
+        self.last_failure = message
+        return GoalOutcome(goal, False, reason, p, rpy, wall_time_s=time.perf_counter() - started)
+
+
+def _stable_hash(text: str) -> int:
+    import hashlib
+
+    return int.from_bytes(hashlib.sha256(text.encode()).digest()[:8], "little")
+
+
+__all__ = [
+    "AssistanceExecutor",
+    "GoalPlan",
+    "Segment",
+    "add_grasp_welds",
+    "build_assistance_station",
+    "deactivate_welds",
+]

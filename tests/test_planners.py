@@ -1,0 +1,140 @@
+"""Collision checking, OMPL wrappers, grasp IK and base/arm planning in a real scene."""
+
+import math
+
+import numpy as np
+import pytest
+from pydrake.math import RigidTransform
+
+from pact_drake.catalog import load_object_kinds, load_scene
+from planners.arm import ArmPlanner
+from planners.base import BasePlanner, base_limits
+from planners.collision import PlanningWorld
+from planners.config import PlanningConfig
+from planners.fetch_model import load_fetch_model
+from planners.grasp import GraspFailure, GraspPlanner
+from planners.ompl_util import PlanningTimeout, plan_path, planner_class
+from planners.retime import limit_ratios, sample_trajectory
+
+M = load_fetch_model()
+CFG = PlanningConfig()
+
+
+@pytest.fixture(scope="module")
+def world():
+    return PlanningWorld(load_scene("apartment"), load_object_kinds(), CFG)
+
+
+def stowed(base):
+    return M.with_base(M.stow, np.asarray(base, float))
+
+
+def test_free_and_colliding_configurations(world):
+    start = world.catalog.robot_start
+    assert world.is_free(stowed(start))
+    counter = world.catalog.receptacle("kitchen_counter")
+    inside = stowed([counter.center[0], counter.center[1], 0.0])  # base inside the counter
+    assert not world.is_free(inside)
+    assert any(b == "world" for pair in world.colliding_pairs(inside) for b in pair)
+
+
+def test_held_object_is_counted_and_filtered_against_the_hand(world):
+    base = np.array(world.catalog.robot_start)
+    q = M.with_base(M.ready, base)
+    assert world.is_free(q)
+    X_WG = world.X_WG(q)
+    # A long box held 0.3 m below the grasp frame reaches into the floor: a collision
+    # only because of the held object.
+    oid = "cereal_box"  # 0.27 m tall
+    X_GO = RigidTransform([0.0, 0.0, 0.0])
+    with world.holding(oid, X_GO):
+        assert world.is_free(q), "an object in the fingers must not collide with the hand"
+    X_low = RigidTransform(X_WG.rotation().inverse().multiply(np.array([0.0, 0.0, -X_WG.translation()[2] + 0.05])))
+    with world.holding(oid, X_low):
+        assert not world.is_free(q)
+        assert any("held_" in b for pair in world.colliding_pairs(q) for b in pair)
+    assert world.is_free(q)  # detached again
+
+
+def test_planner_names_resolve_and_bad_name_is_clear():
+    assert planner_class("RRTConnect").__name__ == "RRTConnect"
+    with pytest.raises(ValueError, match="RRTConnect"):
+        planner_class("NoSuchPlanner")
+    with pytest.raises(ValueError, match="unknown OMPL planner"):
+        ArmPlanner.__init__(object.__new__(ArmPlanner), None, PlanningConfig(arm_planner="Foo"), 0)
+
+
+def _ring_problem(seed, planner="RRTConnect"):
+    return plan_path(
+        lower=np.full(2, -1.0), upper=np.full(2, 1.0),
+        is_valid=lambda q: abs(q[1]) > 0.2 or abs(q[0]) > 0.8,
+        start=np.array([-0.9, 0.0]), goals=[np.array([0.0, 0.5]), np.array([0.0, -0.5])],
+        planner=planner, time_limit_s=1.0, edge_step=0.01, seed=seed, name="ring",
+    )
+
+
+def test_same_seed_same_path_different_seed_different_path():
+    a, b, c = _ring_problem(3), _ring_problem(3), _ring_problem(4)
+    np.testing.assert_array_equal(a, b)
+    assert a.shape != c.shape or not np.array_equal(a, c)
+    for planner in ("PRM", "RRTstar", "BITstar"):
+        path = _ring_problem(5, planner)
+        assert path[0, 0] == -0.9 and abs(path[-1, 1]) == 0.5
+
+
+def test_timeout_names_the_goal():
+    with pytest.raises(PlanningTimeout, match="walled-in"):
+        plan_path(
+            lower=np.zeros(2), upper=np.ones(2), is_valid=lambda q: abs(q[0] - 0.5) > 0.1,
+            start=np.array([0.1, 0.5]), goals=[np.array([0.9, 0.5])], planner="RRTConnect",
+            time_limit_s=0.2, edge_step=0.01, seed=1, name="walled-in",
+        )
+
+
+def test_grasp_ik_satisfies_its_constraints(world):
+    planner = GraspPlanner(world, CFG, np.random.default_rng(0))
+    pick = planner.plan_pick("red_mug")
+    X_WG = pick.X_WO.multiply(pick.candidate.X_OG)
+    X = planner.ik.X_WG(pick.q_grasp)
+    assert np.linalg.norm(X.translation() - X_WG.translation()) < 2e-3
+    R_err = X.rotation().inverse().multiply(X_WG.rotation()).ToAngleAxis().angle()
+    assert R_err < 0.011
+    assert np.all(pick.q_grasp >= M.lower - 1e-9) and np.all(pick.q_grasp <= M.upper + 1e-9)
+    np.testing.assert_array_equal(pick.q_grasp[M.base], pick.base)
+    assert world.is_free(pick.q_pregrasp)
+    with world.without_object("red_mug"):
+        assert world.is_free(pick.q_grasp)
+
+
+def test_unreachable_and_boxed_in_objects_fail_with_reasons(world):
+    planner = GraspPlanner(world, CFG, np.random.default_rng(0))
+    with pytest.raises(GraspFailure) as high:
+        planner.plan_pick("old_teddy_bear")  # on wardrobe_top, 2 m up
+    assert high.value.reason == "unreachable"
+    with pytest.raises(GraspFailure) as boxed:
+        planner.plan_pick("model_car")  # inside the display case
+    assert boxed.value.reason in ("no_ik", "unreachable")
+
+
+def test_base_plan_respects_speed_limits_and_avoids_collisions(world):
+    q0 = stowed(world.catalog.robot_start)
+    goal = np.array([7.1, 1.07, -math.pi / 2])  # in front of the kitchen counter
+    plan = BasePlanner(world, CFG, seed=0).plan(q0, goal, "to counter")
+    vel, acc = base_limits(CFG)
+    v, a = limit_ratios(plan.timed.trajectory, vel, acc)
+    assert v <= 1.0 + 1e-9 and a <= 1.0 + 1e-9
+    for xyt in sample_trajectory(plan.timed.trajectory, 0.05):
+        assert world.is_free(M.with_base(q0, xyt))
+    np.testing.assert_allclose(plan.path[-1][:2], goal[:2])
+
+
+def test_arm_plan_within_joint_limits(world):
+    base = np.array(world.catalog.robot_start)
+    q0 = stowed(base)
+    goal = M.with_base(M.ready, base)
+    plan = ArmPlanner(world, CFG, seed=0).plan(q0, [goal], "unstow")
+    arm = ArmPlanner(world, CFG, seed=0)
+    for x in sample_trajectory(plan.timed.trajectory, 0.02):
+        assert np.all(x >= arm.lower - 1e-9) and np.all(x <= arm.upper + 1e-9)
+    v, a = limit_ratios(plan.timed.trajectory, arm.vel, arm.vel * CFG.accel_scale)
+    assert v <= 1.0 + 1e-9 and a <= 1.0 + 1e-9

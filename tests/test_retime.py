@@ -1,0 +1,68 @@
+"""TOPP-RA retiming: limits respected, endpoints exact, dense collision check."""
+
+import numpy as np
+import pytest
+
+from planners.retime import RetimeError, limit_ratios, retime_path, sample_trajectory
+
+PATH = np.array([[0.0, 0.0, 0.0], [1.0, 0.5, 0.0], [1.2, 1.5, 0.3], [0.0, 1.0, 1.0]])
+VEL = np.array([1.0, 0.5, 2.0])
+ACC = 1.5 * VEL
+
+
+def test_limits_respected_and_endpoints_exact():
+    result = retime_path(
+        PATH, vel_limits=VEL, acc_limits=ACC, is_valid=None, check_step_s=0.02, name="t"
+    )
+    traj = result.trajectory
+    v_ratio, a_ratio = limit_ratios(traj, VEL, ACC)
+    assert v_ratio <= 1.0 + 1e-9 and a_ratio <= 1.0 + 1e-9
+    # Not needlessly slow: some joint gets close to its velocity limit.
+    assert v_ratio > 0.8
+    np.testing.assert_array_equal(traj.value(traj.start_time()).ravel(), PATH[0])
+    np.testing.assert_allclose(traj.value(traj.end_time()).ravel(), PATH[-1], atol=1e-12)
+    np.testing.assert_allclose(traj.EvalDerivative(traj.end_time(), 1).ravel(), 0.0, atol=1e-9)
+    np.testing.assert_allclose(traj.EvalDerivative(traj.start_time(), 1).ravel(), 0.0, atol=1e-9)
+
+
+def test_spline_stays_near_the_checked_polyline():
+    result = retime_path(
+        PATH, vel_limits=VEL, acc_limits=ACC, is_valid=None, check_step_s=0.02, name="t"
+    )
+    samples = sample_trajectory(result.trajectory, 0.01)
+
+    def dist_to_polyline(q):
+        best = np.inf
+        for a, b in zip(PATH[:-1], PATH[1:], strict=True):
+            t = np.clip((q - a) @ (b - a) / ((b - a) @ (b - a)), 0, 1)
+            best = min(best, np.linalg.norm(q - (a + t * (b - a))))
+        return best
+
+    assert max(dist_to_polyline(q) for q in samples) < 0.03
+
+
+def test_segment_fallback_follows_polyline_when_spline_cuts_a_corner():
+    # An obstacle just inside the first corner: the spline cuts it, the exact
+    # segment-wise timing does not.
+    path = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0]])
+
+    def valid(q):
+        return not (q[0] < 0.999 and q[1] > 0.001)
+
+    result = retime_path(
+        path, vel_limits=np.ones(2), acc_limits=np.ones(2), is_valid=valid, check_step_s=0.01,
+        name="corner",
+    )
+    assert result.method == "segments"
+    assert all(valid(q) for q in sample_trajectory(result.trajectory, 0.005))
+    v_ratio, a_ratio = limit_ratios(result.trajectory, np.ones(2), np.ones(2))
+    assert v_ratio <= 1.0 + 1e-9 and a_ratio <= 1.0 + 1e-9
+
+
+def test_colliding_path_raises():
+    path = np.array([[0.0, 0.0], [1.0, 0.0]])
+    with pytest.raises(RetimeError, match="blocked"):
+        retime_path(
+            path, vel_limits=np.ones(2), acc_limits=np.ones(2),
+            is_valid=lambda q: abs(q[0] - 0.5) > 0.05, check_step_s=0.01, name="blocked",
+        )
