@@ -74,7 +74,7 @@ def main() -> None:
                 policy.end_of_day(day)
                 update_s.append(time.perf_counter() - t0)
             if isinstance(policy, AskRLPolicy):
-                policy.ppo.explore = False
+                policy.explore = False
             asks = np.array([policy.decide(c).ask for c, _ in test])
             add(cls.name, asks, needed)
             timing.setdefault(f"{cls.name} decide ms", []).append(1e3 * float(np.mean(decide_s)))

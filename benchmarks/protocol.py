@@ -47,6 +47,9 @@ def main() -> int:
     ap.add_argument("--workers", type=int, default=1)
     ap.add_argument("--kinematic-steps", type=int, default=4)
     ap.add_argument("--physics-steps", type=int, default=12)
+    ap.add_argument("--none-days", type=int, default=None,
+                    help="days per none-fidelity episode (default: the protocol's; fewer days "
+                         "are extrapolated to the 672 steps)")
     ap.add_argument("--skip-none", action="store_true")
     ap.add_argument("--skip-kinematic", action="store_true")
     ap.add_argument("--skip-physics", action="store_true")
@@ -57,16 +60,19 @@ def main() -> int:
     lines = []
 
     if not args.skip_none:
-        specs = plan_protocol([args.method], fidelity="none")
+        full = protocol_steps(plan_protocol([args.method], fidelity="none"))
+        specs = plan_protocol([args.method], fidelity="none", days=args.none_days)
         n = protocol_steps(specs)
         t0 = time.perf_counter()
         outcomes = run_specs(specs, args.out / "none", workers=args.workers)
         wall = time.perf_counter() - t0
         failed = [o for o in outcomes if o.error]
         steps = sum(o.steps for o in outcomes)
+        est = wall / max(steps, 1) * full
         lines.append(f"none fidelity: {len(specs)} episodes, {steps}/{n} steps in {wall:.1f} s "
-                     f"({wall / max(steps, 1) * 1000:.0f} ms/step, workers={args.workers}); "
-                     f"target < 120 s: {'met' if wall < 120 else 'NOT met'}")
+                     f"({wall / max(steps, 1) * 1000:.0f} ms/step, workers={args.workers})"
+                     + ("" if n == full else f"; extrapolated to {full} steps: {est:.0f} s")
+                     + f"; target < 120 s: {'met' if est < 120 else 'NOT met'}")
         for o in failed:
             lines.append(f"  FAILED {o.run_dir}: {o.error.splitlines()[0]}")
         for o in outcomes:

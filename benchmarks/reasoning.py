@@ -33,7 +33,12 @@ from pathlib import Path
 
 os.environ.setdefault("HF_HUB_OFFLINE", "1")
 os.environ.setdefault("TRANSFORMERS_OFFLINE", "1")
-sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+# run as a script, this file's folder comes first on sys.path, where this file
+# (reasoning.py) and its siblings (logging.py, ...) would shadow the package
+# and the standard library: drop it, put the repository root first
+_HERE = Path(__file__).resolve().parent
+sys.path[:] = [p for p in sys.path if Path(p or ".").resolve() != _HERE]
+sys.path.insert(0, str(_HERE.parent))
 
 import numpy as np  # noqa: E402
 from tqdm import tqdm  # noqa: E402

@@ -72,6 +72,13 @@ def add_run_arguments(p: argparse.ArgumentParser) -> None:
     add_logging_arguments(p)
 
 
+# The default `run` (the `default` scenario: physical Type 1, ASK-RL) is cut to this
+# many steps so that it finishes in about 10 minutes on a 2-core machine (measured:
+# ~80 s per physical step with execution, plus ~1 min start-up). A full day: pass
+# --steps-per-day 12.
+RUN_DEFAULT_STEPS = 6
+
+
 def default_run_dir(scenario) -> Path:
     ep = scenario.episode
     name = (f"{scenario.name}_{ep.method}_type{ep.collaboration}_{ep.setting}_"
@@ -86,8 +93,14 @@ def handle_run(args: argparse.Namespace) -> int:
     from pact_drake.run_dir import RunDir, RunDirError
     from pact_drake.scenario import ScenarioError, load_scenario
 
+    overrides = _overrides(args)
+    if args.scenario == "default" and not any(o.startswith("episode.steps_per_day=")
+                                              for o in overrides):
+        overrides.insert(0, f"episode.steps_per_day={RUN_DEFAULT_STEPS}")
+        print(f"note: the default run is {RUN_DEFAULT_STEPS} steps (about 10 minutes with "
+              "physics); --steps-per-day 12 runs a full day", file=sys.stderr)
     try:
-        scenario = load_scenario(args.scenario, _overrides(args))
+        scenario = load_scenario(args.scenario, overrides)
         from pact_drake.protocol import check_methods, get_setting
 
         check_methods([scenario.episode.method])

@@ -37,7 +37,9 @@ P + R = 0, F1 is 0. Accuracy = fraction of steps fully correct.
 
 Asking: ``K_i`` intent questions, ``K_t`` task questions, ``K = K_i + K_t``
 over ``T`` steps. ASK rates: intent ``K_i / T``, task ``K_t / T``, overall
-``K / T`` (questions per step, in [0, 2]).
+``K / T`` (questions per step, in [0, 2]); ``ask_step_rate`` = fraction of
+steps with at least one question (the paper's "percentage of interaction
+slots with clarification").
 
 Clarification Utility (paper eq. 1): ``U = sum_t A_t / (T + K)`` with
 ``A_t = feedback.assistance_score`` (the judge: intent fully correct and
@@ -260,6 +262,7 @@ def summarize_counts(counts: Sequence[StepCounts], costs: CostWeights = UNIT_COS
         "ask_rate_intent": _ratio(k_i, T),
         "ask_rate_task": _ratio(k_t, T),
         "ask_rate": _ratio(K, T),
+        "ask_step_rate": _ratio(sum(c.asked_intent or c.asked_task for c in counts), T),
         "utility": _ratio(A, T + K),
         "utility_weighted": _ratio(A, T + costs.intent * k_i + costs.task * k_t),
         "goals": goals,
@@ -482,6 +485,7 @@ HEADLINE_METRICS: tuple[str, ...] = (
     "intent_accuracy",
     "task_accuracy",
     "ask_rate",
+    "ask_step_rate",
     "ask_rate_intent",
     "ask_rate_task",
     "utility",

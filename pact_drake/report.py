@@ -195,12 +195,12 @@ def _scatter(ax, runs, methods, style):
         rs = [r.summary for r in runs if r.method == m]
         if not rs:
             continue
-        ax_m, ax_lo, ax_hi, _ = metrics.mean_ci([r["ask_rate"] * 100 for r in rs])
+        ax_m, ax_lo, ax_hi, _ = metrics.mean_ci([r["ask_step_rate"] * 100 for r in rs])
         ac_m, ac_lo, ac_hi, _ = metrics.mean_ci([r["task_accuracy"] for r in rs])
         ax.errorbar([ax_m], [ac_m], xerr=[[ax_m - ax_lo], [ax_hi - ax_m]],
                     yerr=[[ac_m - ac_lo], [ac_hi - ac_m]], fmt=style[m]["marker"],
                     color=style[m]["color"], label=m, capsize=3)
-    ax.set_xlabel("ASK rate (% of steps; questions per step x 100)")
+    ax.set_xlabel("ASK rate (% of steps with a question)")
     ax.set_ylabel("task accuracy")
     ax.grid(alpha=0.3)
 

@@ -2,7 +2,10 @@
 
 Every episode is fully determined by its :class:`~pact_drake.protocol.EpisodeSpec`
 (its scenario, seed and overrides), so a sweep gives the same records whether
-it runs serially, in ``spawn`` worker processes, or on Ray. Each episode
+it runs serially, in ``spawn`` worker processes, or on Ray: every episode
+runs with one torch thread (serial runs set it in the calling process too),
+and the sentence embeddings do not depend on batching
+(:mod:`pact_drake.embedding`). Each episode
 writes its own run directory ``<out>/<spec.run_name>``; an episode that
 fails is reported (its error and log) and the sweep goes on.
 
@@ -68,6 +71,12 @@ def run_spec(spec_dict: dict[str, Any], out_dir: str, resume: bool = True) -> di
                 "error": f"{type(exc).__name__}: {exc}\n{traceback.format_exc()}"}
 
 
+def _ray_run_spec(spec_dict: dict[str, Any], out_dir: str, resume: bool = True):
+    """``run_spec`` in a Ray worker, with the same thread limits as local workers."""
+    _limit_threads()
+    return run_spec(spec_dict, out_dir, resume)
+
+
 def _worker_init() -> None:
     _limit_threads()
 
@@ -126,13 +135,14 @@ def run_specs(
         if ray_address is not None:
             ray = _ray(ray_address)
             ray.init(address=ray_address, ignore_reinit_error=True)
-            remote = ray.remote(num_cpus=1)(run_spec)
+            remote = ray.remote(num_cpus=1)(_ray_run_spec)
             pending = {remote.remote(d, out, resume): i for i, d in enumerate(dicts)}
             while pending:
                 ready, _ = ray.wait(list(pending), num_returns=1)
                 for ref in ready:
                     done(pending.pop(ref), ray.get(ref))
         elif workers <= 1:
+            _limit_threads()  # as in the workers: one torch thread, the same numbers
             for i, d in enumerate(dicts):
                 done(i, run_spec(d, out, resume))
         else:

@@ -9,6 +9,9 @@
   and the true remaining tasks. This, and the Oracle-Ask policy, are the
   ONLY paths by which ground truth reaches the robot; no other method gets
   the callable.
+* Oracle-Ask (an ask method) consults :func:`oracle_ask_verdict`: the same
+  privileged Need, compared with the kept set by a robot-side match rule
+  (it may ask where the judge's substitution rules would not need it).
 * Intention-Agnostic and Human-Context-Agnostic use the default threshold
   selection with the robot's ``use_intent_stage`` / ``use_history`` and
   ``use_persona`` switches (see :mod:`reasoning.methods`).
@@ -20,8 +23,17 @@ from collections.abc import Callable
 
 import numpy as np
 
-from pact_drake.world import Need, Observation, Scored
+from pact_drake.world import (
+    CollaborationType,
+    Need,
+    Observation,
+    SceneCatalog,
+    Scored,
+    Stage,
+    Task,
+)
 
+from .ask_policy import AskContext
 from .infer import is_observed_task
 from .intent_head import IntentHead
 from .robot import Selection
@@ -85,3 +97,60 @@ class OracleSelection(Selection):
         tasks = [t for t in self._need(observation).tasks
                  if not is_observed_task(t, observation)]
         return tuple(Scored(candidate=t, score=1.0, kept=True) for t in tasks)
+
+
+# ---------------------------------------------------------------------------
+# Oracle-Ask: the privileged verdict "is the kept set wrong?"
+# ---------------------------------------------------------------------------
+
+
+def _task_matches(pred: Task, true: Task, collaboration: CollaborationType,
+                  catalog: SceneCatalog) -> bool:
+    """Robot-side match rule: Type 1 same object kind and the same receptacle
+    (or one of the same kind in the same room); Type 2 same kind or category."""
+    try:
+        obj = catalog.object(pred.object_id)
+    except KeyError:
+        return False
+    if collaboration == CollaborationType.FREE_FORM:
+        return obj.kind == true.object_kind or obj.category == true.object_category
+    if obj.kind != true.object_kind:
+        return False
+    if pred.receptacle == true.receptacle:
+        return True
+    try:
+        a, b = catalog.receptacle(pred.receptacle), catalog.receptacle(true.receptacle)
+    except KeyError:
+        return False
+    return a.kind == b.kind and a.room == b.room
+
+
+def kept_set_wrong(ctx: AskContext, need: Need, catalog: SceneCatalog) -> bool:
+    """Whether acting on the kept candidates of ``ctx`` would be wrong for ``need``."""
+    kept = [s.candidate for s in ctx.candidates if s.kept]
+    if ctx.stage == Stage.INTENT:
+        return not kept or any(i.id != need.intent.id for i in kept)
+    obs = ctx.state.observation
+    remaining = [t for t in need.tasks if not is_observed_task(t, obs)]
+    if not kept:
+        return True
+    if any(not any(_task_matches(p, t, need.collaboration, catalog) for t in need.tasks)
+           for p in kept):
+        return True
+    return any(not any(_task_matches(p, t, need.collaboration, catalog) for p in kept)
+               for t in remaining)
+
+
+def oracle_ask_verdict(oracle: Callable[[], Need], catalog_of: Callable[[], SceneCatalog]
+                       ) -> Callable[[AskContext], bool]:
+    """The callable OracleAskPolicy consults: True iff the kept set is wrong."""
+    if oracle is None or not callable(oracle):
+        raise ValueError("Oracle-Ask needs the episode's oracle() callable")
+
+    def verdict(ctx: AskContext) -> bool:
+        need = oracle()
+        if not isinstance(need, Need):
+            raise TypeError(f"oracle() returned {type(need).__name__}, not Need")
+        return kept_set_wrong(ctx, need, catalog_of())
+
+    return verdict

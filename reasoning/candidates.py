@@ -274,9 +274,7 @@ def ground_options(
     person = observation.person_xy
     options: list[TaskOption] = []
     for ii, intent in enumerate(intents):
-        vi = vocabulary.get(intent.id)
-        if vi is None:
-            continue
+        vi = resolve_intent(intent, vocabulary)
         for k, slot in enumerate(vi.templates(collab)):
             targets = [r for r in receptacles if r.kind in slot.receptacle_kinds
                        and room_matches(catalog, r, slot.rooms)]
@@ -303,6 +301,47 @@ def ground_options(
     return options
 
 
+def resolve_intent(intent: Intent, vocabulary: IntentVocabulary) -> VocabIntent:
+    """The vocabulary entry of ``intent``: by id, else the nearest text by embedding."""
+    known = vocabulary.get(intent.id)
+    if known is not None:
+        return known
+    texts = [v.text for v in vocabulary.intents]
+    sims = embed(texts) @ embed([intent.text])[0]
+    return vocabulary.intents[int(np.argmax(sims))]
+
+
+def task_phrases(task: Task, catalog: SceneCatalog) -> tuple[str, str]:
+    """(what, where) phrases a task's embedding is composed of (cached per phrase)."""
+    try:
+        name = catalog.object(task.object_id).name
+    except KeyError:
+        name = task.object_kind.replace("_", " ")
+    try:
+        place = catalog.receptacle(task.receptacle).name
+    except KeyError:
+        place = task.receptacle.replace("_", " ")
+    if task.kind == "activity":
+        return (f"bring the {name}", f"to {(task.motion or 'act').replace('_', ' ')} at the "
+                                     f"{place}")
+    return (f"move the {name}", f"put it on the {place}")
+
+
+def task_embeddings(tasks: list[Task], catalog: SceneCatalog) -> np.ndarray:
+    """Unit embeddings of tasks as the normalised sum of their two phrase embeddings.
+
+    Objects, receptacles and motions repeat, so after a scene's first steps
+    every phrase is cached and no sentence is encoded at decision time.
+    """
+    if not tasks:
+        return np.zeros((0, EMBEDDING_DIM), dtype=np.float32)
+    parts = [task_phrases(t, catalog) for t in tasks]
+    what = embed([p[0] for p in parts])
+    where = embed([p[1] for p in parts])
+    v = what + where
+    return (v / np.linalg.norm(v, axis=1, keepdims=True)).astype(np.float32)
+
+
 def _task_key(task: Task) -> tuple[str, str]:
     if task.kind == "activity":
         return (task.object_id, "")
@@ -319,9 +358,7 @@ class TaskInputs:
 
 def _observed_slot(vocabulary: IntentVocabulary, intent: Intent, observation: Observation,
                    catalog: SceneCatalog) -> int | None:
-    vi = vocabulary.get(intent.id)
-    if vi is None:
-        return None
+    vi = resolve_intent(intent, vocabulary)
     m, k = template_match(observation, catalog, vi.templates(observation.collaboration))
     return k if m >= 0.5 else None
 
@@ -344,7 +381,7 @@ def task_rows(
     else:  # intention-agnostic: the context stands in for the intent
         intent_embs = np.tile(ctx.embedding, (max(len(intents), 1), 1))
     observed = [_observed_slot(vocabulary, i, observation, catalog) for i in intents] or [None]
-    task_embs = embed([opt.task.text for opt in options])
+    task_embs = task_embeddings([opt.task for opt in options], catalog)
     person = observation.person_xy
     seen_place = observation.moved_to or observation.interacted
     seen_rec = catalog.receptacle(seen_place) if seen_place else None
@@ -452,13 +489,16 @@ def task_pool(intents: tuple[Intent, ...], vocabulary: IntentVocabulary,
     """The intents whose slots are grounded, and their weights.
 
     With final intents: those. Intention-agnostic (none): every vocabulary
-    intent whose templates fit the observation at all, weighted by that fit.
+    intent whose templates fit the observation about as well as the best
+    fit (within a factor 2 of the best weight), weighted by that fit.
     """
     if intents:
         return intents, inputs
     pool = tuple(v.as_intent() for v in vocabulary.for_collaboration(observation.collaboration))
     weights = agnostic_weights(pool, vocabulary, observation, catalog)
-    keep = [k for k, w in enumerate(weights) if w > 0] or list(range(len(pool)))
+    best = max(weights, default=0.0)
+    keep = [k for k, w in enumerate(weights) if w > 0 and w >= 0.5 * best] or \
+        list(range(len(pool)))
     return (tuple(pool[k] for k in keep),
             TaskInputs(tuple(weights[k] for k in keep), inputs.history_object_votes))
 

@@ -27,7 +27,7 @@ class RobotConfig:
     # --- filtering (kept set) -------------------------------------------
     intent_keep_threshold: float = 0.5
     """An intent candidate is kept if its score is at least this (top-1 always kept)."""
-    task_keep_threshold: float = 0.4
+    task_keep_threshold: float = 0.3
     """A task candidate is kept if its score is at least this (top-1 always kept)."""
     intent_keep_ratio: float = 0.8
     """A second intent is kept only if it scores at least this fraction of the best
@@ -35,19 +35,21 @@ class RobotConfig:
     max_kept_intents: int = 3
     """At most this many intents survive the filter (the task head grounds each)."""
     max_kept_tasks: int = 6
-    """At most this many tasks survive the filter."""
+    """At most this many tasks survive the filter (and never more than the expected
+    number of remaining tasks of the collaboration type)."""
 
     # --- prior scores (before and beside the learned model) ---------------
     intent_prior_temperature: float = 0.05
     """Softmax temperature over the vocabulary's prior logits (cosine units)."""
     task_prior_temperature: float = 0.05
-    """Softmax temperature over the grounded task candidates' prior logits."""
+    """Softmax temperature sharing a template slot's probability among its groundings."""
     history_weight: float = 0.6
     """Weight of the retrieved-history vote in the intent prior logit."""
     persona_weight: float = 0.3
     """Weight of the persona (whole-history intent frequency) in the intent prior logit."""
     prior_pseudo_count: float = 60.0
-    """Learned-model weight w = n / (n + prior_pseudo_count), n = training examples."""
+    """With < 40 labelled rows the learned-model weight is w = n / (n + this); from 40
+    rows on, w is fitted each night on a held-out fifth of the rows."""
     max_learned_weight: float = 0.85
     """Upper bound on w: the prior never vanishes entirely."""
 

@@ -21,7 +21,12 @@ from typing import Any
 from pact_drake.world import Stage
 
 from .ask_policy import AskPolicy
-from .baselines import AcceptAllSelection, OracleSelection, TopOnlySelection
+from .baselines import (
+    AcceptAllSelection,
+    OracleSelection,
+    TopOnlySelection,
+    oracle_ask_verdict,
+)
 from .config import RobotConfig
 from .robot import Robot, Selection
 from .vocabulary import IntentVocabulary
@@ -141,8 +146,12 @@ def _baseline(name: str, description: str, *, selection: Callable[..., Selection
 
 def _oracle_ask_factory(config: RobotConfig, seed: int, *, oracle: Callable | None = None,
                         backend: Any = None, **kw: Any) -> Robot:
-    return _robot(config, seed, _policies("oracle_ask", config, seed, oracle=oracle),
-                  "Oracle-Ask", **kw)
+    box: dict[str, Robot] = {}
+    verdict = oracle_ask_verdict(oracle, lambda: box["robot"].current_catalog)
+    robot = _robot(config, seed, _policies("oracle_ask", config, seed, oracle=verdict),
+                   "Oracle-Ask", **kw)
+    box["robot"] = robot
+    return robot
 
 
 def _register_builtins() -> None:

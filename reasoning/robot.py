@@ -25,6 +25,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+import torch
 
 from pact_drake.world import (
     Answer,
@@ -191,6 +192,7 @@ class Robot:
                                     hours_per_day=config.hours_per_day, path=history_path)
         self.personas: dict[str, Persona] = {}
         self.days_trained = 0
+        self.current_catalog: SceneCatalog | None = None  # the scene of the step in progress
 
     # ------------------------------------------------------------------ act
     def _persona(self, label: str) -> Persona | None:
@@ -208,6 +210,7 @@ class Robot:
     ) -> RobotStep:
         """One step of Algorithm 1; returns what was inferred, asked and will be done."""
         t0 = time.perf_counter()
+        self.current_catalog = catalog
         ctx = encode_context(observation, catalog)
         if self.use_history and len(self.history):
             retrieved = self.history.retrieve(ctx.embedding, observation.day, observation.hour,
@@ -403,12 +406,20 @@ class Robot:
         """Retrain both heads on all data since day 0; update the ask policies."""
         t0 = time.perf_counter()
         stats: dict[str, float] = {}
-        if self.selection.learns:
-            stats.update(self.intent_head.train(day))
-            stats.update(self.task_head.train(day))
-        for stage, policy in ((Stage.INTENT, self.intent_policy), (Stage.TASK, self.task_policy)):
-            for k, v in (policy.end_of_day(day) or {}).items():
-                stats[f"{stage}_policy/{k}"] = float(v)
+        threads = torch.get_num_threads()
+        torch.set_num_threads(1)  # small models: one thread is fastest on a shared CPU
+        try:
+            if self.selection.learns:
+                stats.update(self.intent_head.train(day))
+                stats.update(self.task_head.train(day))
+            for stage, policy in ((Stage.INTENT, self.intent_policy),
+                                  (Stage.TASK, self.task_policy)):
+                t1 = time.perf_counter()
+                for k, v in (policy.end_of_day(day) or {}).items():
+                    stats[f"{stage}_policy/{k}"] = float(v)
+                stats[f"{stage}_policy/seconds"] = time.perf_counter() - t1
+        finally:
+            torch.set_num_threads(threads)
         self._refresh_personas()
         self.days_trained = day + 1
         stats["history_records"] = float(len(self.history))

@@ -28,8 +28,8 @@ N_TIME_FEATURES = 4
 class Context:
     """The encoded context of one step: phrases, text and embedding."""
 
-    phrases: tuple[str, ...]
-    text: str
+    phrases: tuple[str, ...]  # the embedded phrases
+    text: str  # everything seen, as one line (history, prompts)
     embedding: np.ndarray  # (384,), unit norm
     time_features: np.ndarray  # (N_TIME_FEATURES,)
 
@@ -101,11 +101,15 @@ def mean_embedding(texts: tuple[str, ...] | list[str]) -> np.ndarray:
 
 
 def encode_context(observation: Observation, catalog: SceneCatalog) -> Context:
+    """Phrases, text and z_t. The Type 1 task text is in the text but not in z_t:
+    it restates the moved-object phrases, and leaving it out keeps every
+    embedded phrase a cached one (decision latency stays in milliseconds)."""
     phrases = describe_observation(observation, catalog)
+    embedded = tuple(p for p in phrases if p != observation.task_text)
     return Context(
-        phrases=phrases,
+        phrases=embedded,
         text=f"{observation.hour:02d}:00; " + "; ".join(phrases),
-        embedding=mean_embedding(phrases),
+        embedding=mean_embedding(embedded),
         time_features=time_features(observation.hour, observation.collaboration),
     )
 

@@ -54,6 +54,7 @@ def _methods():
     return out
 
 
+@pytest.mark.slow
 def test_full_day_default_method_type1(tmp_path):
     """One full 12-step day of the default method: records, metrics, budget."""
     result = run_episode(_scenario(), tmp_path / "run", progress=False)
@@ -76,6 +77,7 @@ def test_type2_observation_hides_task_text(tmp_path):
     assert all(len(r.need.tasks) == 5 for r in result.records)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("method", _methods())
 def test_one_day_every_method(tmp_path, method):
     result = run_episode(_scenario(method=method, steps=3), tmp_path / "run", progress=False)
@@ -84,6 +86,7 @@ def test_one_day_every_method(tmp_path, method):
     assert {r.method for r in result.records} == {method}
 
 
+@pytest.mark.slow
 def test_same_seed_identical_records(tmp_path):
     sc = _scenario(days=2, steps=3, setting="diff_people_same_scene")
     run_episode(sc, tmp_path / "a", progress=False)
@@ -93,6 +96,7 @@ def test_same_seed_identical_records(tmp_path):
     assert [r["person"] for r in a] == ["person_01"] * 3 + ["person_02"] * 3
 
 
+@pytest.mark.slow
 def test_different_seed_changes_needs(tmp_path):
     run_episode(_scenario(steps=4, seed=0), tmp_path / "a", progress=False)
     run_episode(_scenario(steps=4, seed=1), tmp_path / "b", progress=False)
@@ -104,6 +108,7 @@ class _Stop(Exception):
     pass
 
 
+@pytest.mark.slow
 def test_interrupt_and_resume_gives_identical_records(tmp_path):
     """Stop after step 4 (mid day 2), resume: the same records as one clean run."""
     sc = _scenario(days=2, steps=4)
@@ -121,16 +126,18 @@ def test_interrupt_and_resume_gives_identical_records(tmp_path):
     assert _records(tmp_path / "cut") == _records(tmp_path / "clean")
 
 
+@pytest.mark.slow
 def test_killed_subprocess_resumes_identically(tmp_path):
     """SIGKILL a real run after a few steps, resume it, compare with a clean run."""
     sc_args = dict(days=1, steps=6)
     run_episode(_scenario(**sc_args), tmp_path / "clean", progress=False)
     code = (
-        "import sys; sys.path.insert(0, %r); sys.path.insert(0, %r)\n"
+        f"import sys; sys.path.insert(0, {str(ROOT)!r}); "
+        f"sys.path.insert(0, {str(ROOT / 'tests')!r})\n"
         "from test_episode import _scenario\n"
         "from pact_drake.episode import run_episode\n"
-        "run_episode(_scenario(days=1, steps=6), %r, progress=False)\n"
-    ) % (str(ROOT), str(ROOT / "tests"), str(tmp_path / "cut"))
+        f"run_episode(_scenario(days=1, steps=6), {str(tmp_path / 'cut')!r}, progress=False)\n"
+    )
     env = {**os.environ, "HF_HUB_OFFLINE": "1", "TRANSFORMERS_OFFLINE": "1"}
     proc = subprocess.Popen([sys.executable, "-c", code], env=env)
     records = tmp_path / "cut" / "records.jsonl"
@@ -219,6 +226,7 @@ def test_cli_run_and_report(tmp_path, capsys):
     assert (tmp_path / "rep" / "summary.md").exists()
 
 
+@pytest.mark.slow
 def test_sweep_workers_match_serial(tmp_path):
     from pact_drake.protocol import plan_protocol
     from pact_drake.sweep import run_specs

@@ -45,6 +45,7 @@ def test_hand_day_counts_and_rates():
     assert s["ask_rate_intent"] == pytest.approx(1 / 3)
     assert s["ask_rate_task"] == pytest.approx(2 / 3)
     assert s["ask_rate"] == pytest.approx(1.0)
+    assert s["ask_step_rate"] == pytest.approx(2 / 3)  # steps 2 and 3 asked
     assert s["utility"] == pytest.approx(1 / 6)
     assert s["physical_success"] == pytest.approx(3 / 4)
 

@@ -75,9 +75,9 @@ def _toy(seed: int, n: int) -> tuple[np.ndarray, np.ndarray]:
 
 
 def _greedy_accuracy(policy: AskRLPolicy, x: np.ndarray, y: np.ndarray) -> float:
-    policy.ppo.explore = False
+    policy.explore = False
     acc = float(np.mean([policy.decide_features(f).ask == n for f, n in zip(x, y, strict=True)]))
-    policy.ppo.explore = True
+    policy.explore = True
     return acc
 
 

@@ -270,3 +270,54 @@ def test_methods_registry(catalog, vocabulary):
     assert sum(s.kept for s in step.task_stage.candidates) == CONFIG.type1_remaining_tasks
     assert not step.intent_stage.asked and not step.task_stage.asked
     assert np.isfinite([s.score for s in step.task_stage.candidates]).all()
+
+
+def test_oracle_ask_asks_exactly_when_the_kept_set_is_wrong(catalog, vocabulary):
+    methods = pytest.importorskip("reasoning.methods")
+    pytest.importorskip("reasoning.policies.oracle_ask")
+    from reasoning.baselines import kept_set_wrong
+
+    obs = type1_observation()
+    probe = make(vocabulary).act(obs, catalog, silent, Budget(0))
+    kept = [s.candidate for s in probe.intent_stage.candidates if s.kept]
+    kept_tasks = tuple(s.candidate for s in probe.task_stage.candidates if s.kept)
+    first = Task("pick_place", "bowl", "white_bowl", "bowl", "kitchenware", "dining_table",
+                 "kitchen_counter")
+    right = Need(kept[0], (first, *kept_tasks), CollaborationType.PICK_PLACE)
+    robot = methods.make_robot("Oracle-Ask", CONFIG, 0, oracle=lambda: right,
+                               vocabulary=vocabulary)
+    step = robot.act(obs, catalog, silent, Budget(2))
+    assert not step.intent_stage.asked and not step.task_stage.asked
+    wrong = Need(vocabulary.get("make_coffee").as_intent(), right.tasks,
+                 CollaborationType.PICK_PLACE)
+    robot = methods.make_robot("Oracle-Ask", CONFIG, 0, oracle=lambda: wrong,
+                               vocabulary=vocabulary)
+    step = robot.act(obs, catalog, lambda q: Answer(q.stage, "", intent=wrong.intent
+                                                    if q.stage == Stage.INTENT else None),
+                     Budget(2))
+    assert step.intent_stage.asked and step.intent_stage.final == (wrong.intent,)
+    assert robot.intent_policy.name == "oracle_ask"
+    assert kept_set_wrong(probe_ctx(probe, Stage.INTENT), right, catalog) is False
+    assert kept_set_wrong(probe_ctx(probe, Stage.INTENT), wrong, catalog) is True
+    assert kept_set_wrong(probe_ctx(probe, Stage.TASK), right, catalog) is False
+
+
+def probe_ctx(step: RobotStep, stage: str):
+    from reasoning.ask_policy import AskContext
+
+    record = step.intent_stage if stage == Stage.INTENT else step.task_stage
+    return AskContext(stage=stage, state=step.state, candidates=record.candidates,
+                      budget_left=0, budget_total=0)
+
+
+def test_unknown_answered_intent_grounds_the_nearest_vocabulary_intent(catalog, vocabulary):
+    free_text = Intent("not_in_vocabulary", "make a cup of coffee")
+
+    def ask(q):
+        return Answer(q.stage, "coffee", intent=free_text if q.stage == Stage.INTENT else None)
+
+    step = make(vocabulary, intent_ask=True).act(type1_observation(), catalog, ask, Budget(2))
+    assert step.intent_stage.final == (free_text,)
+    kinds = {s.candidate.object_kind for s in step.task_stage.candidates}
+    assert kinds and kinds <= {"coffee_can", "mug", "tumbler", "pitcher", "water_bottle",
+                               "sugar_box"}

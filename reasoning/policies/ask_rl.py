@@ -15,7 +15,8 @@ on it and clears the buffer.
 
 Decision-time choice: with ``PPOConfig.explore`` (the default, training days)
 the action is *sampled* from the policy with the policy's own seeded
-``torch.Generator``; with ``explore=False`` it is greedy (P(ask) > 0.5).
+``torch.Generator``; with ``explore=False`` (or ``policy.explore = False`` on
+one instance) it is greedy (P(ask) > 0.5).
 The budget is enforced outside the policy; when the policy wanted to ask but
 the budget refused, the reward is that of the skip that actually happened
 (the log-probability stays that of the action the policy chose).
@@ -337,13 +338,14 @@ class AskRLPolicy(AskPolicy):
             if hasattr(config, "policy_hidden"):
                 ppo_config = dataclasses.replace(ppo_config, hidden=int(config.policy_hidden))
         self.ppo = ppo_config
+        self.explore = self.ppo.explore  # sample (training) or greedy; settable per instance
         self.learner = PPOLearner(self.ppo, policy_seed(seed, stage, self.name))
 
     # -- decisions on feature vectors (also what the Gymnasium env drives) --
     def decide_features(self, x: np.ndarray) -> AskDecision:
         x = check_features(x)
-        action, p_ask, log_prob, value = self.learner.act(x, self.ppo.explore)
-        info = {"p_ask": p_ask, "value": value, "log_prob": log_prob, "explore": self.ppo.explore}
+        action, p_ask, log_prob, value = self.learner.act(x, self.explore)
+        info = {"p_ask": p_ask, "value": value, "log_prob": log_prob, "explore": self.explore}
         return AskDecision(ask=bool(action), probability=p_ask, info=info)
 
     def record_features(self, x: np.ndarray, wanted_ask: bool, reward: float) -> None:
