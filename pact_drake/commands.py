@@ -72,11 +72,10 @@ def add_run_arguments(p: argparse.ArgumentParser) -> None:
     add_logging_arguments(p)
 
 
-# The default `run` (the `default` scenario: physical Type 1, ASK-RL) is cut to this
-# many steps so that it finishes in about 10 minutes on a 2-core machine (measured:
-# ~80 s per physical step with execution, plus ~1 min start-up). A full day: pass
-# --steps-per-day 12.
-RUN_DEFAULT_STEPS = 6
+# The default `run` is the `default` scenario: one physical Type 1 day of 12 steps
+# with ASK-RL. Measured on the 2-core development machine: ~38 s per physical step
+# (person's clip + planning + simulated execution), ~1 min start-up: about 9 min.
+# Under heavy load it took ~80 s per step; --steps-per-day N shortens it.
 
 
 def default_run_dir(scenario) -> Path:
@@ -93,14 +92,8 @@ def handle_run(args: argparse.Namespace) -> int:
     from pact_drake.run_dir import RunDir, RunDirError
     from pact_drake.scenario import ScenarioError, load_scenario
 
-    overrides = _overrides(args)
-    if args.scenario == "default" and not any(o.startswith("episode.steps_per_day=")
-                                              for o in overrides):
-        overrides.insert(0, f"episode.steps_per_day={RUN_DEFAULT_STEPS}")
-        print(f"note: the default run is {RUN_DEFAULT_STEPS} steps (about 10 minutes with "
-              "physics); --steps-per-day 12 runs a full day", file=sys.stderr)
     try:
-        scenario = load_scenario(args.scenario, overrides)
+        scenario = load_scenario(args.scenario, _overrides(args))
         from pact_drake.protocol import check_methods, get_setting
 
         check_methods([scenario.episode.method])
@@ -125,10 +118,12 @@ def handle_run(args: argparse.Namespace) -> int:
     if not args.no_report:
         make_report(rd.path, rd.figures_dir)
     s = result.summary
+    ps = s["physical_success"]
+    physical = "n/a (no goals executed)" if ps != ps else f"{ps:.3f}"
     print(f"run directory: {rd.path}")
     print(f"steps {s['steps']}  intent F1 {s['intent_f1']:.3f}  task F1 {s['task_f1']:.3f}  "
           f"task acc {s['task_accuracy']:.3f}  ASK rate {s['ask_rate']:.3f}  "
-          f"U {s['utility']:.3f}  physical success {s['physical_success']:.3f}  "
+          f"U {s['utility']:.3f}  physical success {physical}  "
           f"steps with errors {s['steps_with_errors']}  wall {result.wall_time_s:.1f} s")
     return 0
 

@@ -3,8 +3,11 @@
 For each day of the protocol's schedule (who, where) and each hourly step:
 
 1. the person's latent Need (``human.simulator.SimulatedHuman.need_at``);
-2. the first task is performed: fidelity ``physics``/``kinematic`` plays the
-   person's motion clip in the station and perception reads what moved;
+2. the first task is performed: fidelity ``physics`` plays the person's
+   motion clip in the station (the object carried, then settling under
+   contact); ``kinematic`` jumps to the clip's end state (the person in its
+   last pose, the object where the clip sets it down); perception then reads
+   what moved;
    fidelity ``none`` builds the Observation from the first task directly
    (:mod:`pact_drake.perception`);
 3. the robot's ask-or-act (``Robot.act``); its ``ask`` callback routes each
@@ -438,7 +441,10 @@ class Episode:
         clip = clip_for_task(first, self.catalog, self.kinds, self.person_pose,
                              derive_seed(self.seed, "motion", day, k))
         before = self._object_positions()
-        self.station.play_clip(clip)
+        if self.fidelity == "physics":
+            self.station.play_clip(clip)
+        else:
+            self._jump_to_clip_end(clip)
         after = self._object_positions()
         if clip.pelvis:
             x, y, _, yaw = clip.pelvis[-1]
@@ -450,6 +456,24 @@ class Episode:
             task_text=first.text, config=self.perception)
         self._sync_catalog_from_station(after)
         return obs
+
+    def _jump_to_clip_end(self, clip) -> None:
+        """Kinematic fidelity: the clip's end state without simulating it.
+
+        The person stands in the clip's last pose and the carried object rests
+        where the clip sets it down (bottom at ``place_position``, ``place_yaw``).
+        """
+        import numpy as np
+        from pydrake.math import RigidTransform, RollPitchYaw
+
+        st = self.station
+        if clip.pelvis:
+            st.set_person_pose(np.array([*clip.pelvis[-1], *clip.joints[-1]], dtype=float))
+        if clip.object_id is not None and clip.place_position is not None:
+            x, y, z = clip.place_position
+            p = (x, y, z + self.kinds[self.catalog.object(clip.object_id).kind].size[2] / 2)
+            X_WO = RigidTransform(RollPitchYaw(0, 0, clip.place_yaw), p)
+            st.set_object_pose(clip.object_id, X_WO)
 
     def _execute(self, assistance: Assistance, errors: list[str]) -> Outcome:
         if self.fidelity == "none" or not assistance.goals:

@@ -308,13 +308,15 @@ def summary_tables(runs: Sequence[RunData], out: Path, files: list[Path]) -> lis
     write_csv(out / "summary.csv", rows)
     files.append(out / "summary.csv")
     shown = ("intent_f1", "task_f1", "intent_accuracy", "task_accuracy", "ask_rate",
-             "utility", "utility_weighted", "physical_success")
+             "ask_step_rate", "utility", "utility_weighted", "physical_success")
     lines = [
         "# PACT summary",
         "",
-        "Means over seeds with 95% t-interval half-widths (n = seeds). ASK rate is",
-        "questions per step; U = sum A_t / (T + K); physical success is the fraction",
-        "of executed goals that succeeded (\"-\": none executed, e.g. fidelity none).",
+        "Means with 95% t-interval half-widths over n runs (the seeds of a row; the",
+        "'all' rows pool every type, setting and seed of a method). ask_rate is",
+        "questions per step, ask_step_rate the fraction of steps with a question;",
+        "U = sum A_t / (T + K); physical success is the fraction of executed goals",
+        "that succeeded (\"-\": none executed, e.g. fidelity none).",
         "",
         "| method | type | setting | n | " + " | ".join(shown) + " |",
         "|" + "---|" * (4 + len(shown)),

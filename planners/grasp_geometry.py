@@ -25,7 +25,8 @@ PAD_HALF_LENGTH = 0.03  # pad extent along G's x, either side of G's origin
 PAD_HALF_HEIGHT = 0.015  # pad extent along G's z
 PALM_OFFSET = 0.035  # palm face, behind G's origin along -x
 MAX_HALF_OPENING = 0.05  # finger joint upper limit (half gap)
-OPEN_MARGIN = 0.012  # extra half-gap when opening around an object
+OPEN_MARGIN = 0.012  # extra half-gap when opening around an object (up to the limit)
+FIT_MARGIN = 0.002  # an object fits if its half width plus this is within the opening
 SQUEEZE = 0.004  # half-gap below the object's half width when closed
 
 
@@ -99,7 +100,7 @@ def grasp_candidates(kind: ObjectKind, *, clearance_margin: float = 0.015) -> li
         # Top grasp: fingers close along direction ``yaw``.
         width = _width_across(kind, yaw)
         half = width / 2
-        if half + OPEN_MARGIN * 0.5 <= MAX_HALF_OPENING:
+        if half + FIT_MARGIN <= MAX_HALF_OPENING:
             # Lowest G height keeping pads above the support; palm above the top.
             z_pads = -h / 2 + PAD_HALF_LENGTH + clearance_margin
             z_palm = h / 2 - PALM_OFFSET + 0.008
@@ -118,7 +119,7 @@ def grasp_candidates(kind: ObjectKind, *, clearance_margin: float = 0.015) -> li
         # Side grasp from direction ``yaw``: fingers close across it.
         width = _width_across(kind, yaw + math.pi / 2)
         half = width / 2
-        if half + OPEN_MARGIN * 0.5 > MAX_HALF_OPENING:
+        if half + FIT_MARGIN > MAX_HALF_OPENING:
             continue
         depth_half = _depth_along(kind, yaw) / 2
         if h < 2 * PAD_HALF_HEIGHT + 0.01:

@@ -89,7 +89,7 @@ class RobotConfig:
     """Receptacle kinds never used to hand an object to the person (Type 2)."""
     unreachable_receptacle_kinds: tuple[str, ...] = ("wardrobe_top", "display_case")
     """Kinds outside the Fetch arm's workspace: never proposed as task targets."""
-    template_weight: float = 1.0
+    template_weight: float = 2.0
     """Weight of the template-slot match with the observed first task in the intent prior."""
 
     # --- ask costs (shared with the ask policies) ---------------------------

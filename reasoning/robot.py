@@ -342,7 +342,10 @@ class Robot:
                                                  w["intent_inputs"])
                 if len(rows):
                     self.intent_head.add_examples(rows, np.ones(len(rows), dtype=np.float32))
-            if t_labels is not None and w.get("task_rows") is not None:
+            # the task head scores P(task | final intents): rows whose intents were
+            # wrong say nothing about that, so only steps with right intents train it
+            intents_right = feedback.intent_correct or not self.use_intent_stage
+            if t_labels is not None and w.get("task_rows") is not None and intents_right:
                 self.task_head.add_examples(w["task_rows"], t_labels)
             if t_stage.answer is not None and t_stage.answer.tasks:
                 tasks = tuple(t for t in t_stage.answer.tasks if not is_observed_task(t, obs))
@@ -356,6 +359,16 @@ class Robot:
                                       bool(feedback.intent_ask_needed))
         self.task_policy.record(w["task_ctx"], w["task_dec"], t_stage.asked,
                                 bool(feedback.task_ask_needed))
+        # calibration labels for policies that use them (ASK-Conformal)
+        for key, policy, labels in (
+            ("intent_ctx", self.intent_policy, feedback.intent_candidate_labels),
+            ("task_ctx", self.task_policy, feedback.task_candidate_labels),
+        ):
+            record_labels = getattr(policy, "record_labels", None)
+            ctx_m = w.get(key)
+            if record_labels is not None and ctx_m is not None \
+                    and len(labels) == len(ctx_m.candidates):
+                record_labels(ctx_m, tuple(bool(x) for x in labels))
 
     def _history_record(self, step: RobotStep, feedback: Feedback,
                         i_labels: np.ndarray | None, t_labels: np.ndarray | None

@@ -33,10 +33,15 @@ def _scenario(method="ASK-RL", days=1, steps=12, collaboration=1, fidelity="none
     ])
 
 
+WALL_CLOCK_KEYS = ("timings", "plan_time_s", "wall_time_s")
+
+
 def _strip(d):
-    """A record dict without wall-clock timings (everything else must match)."""
-    d = dict(d)
-    d.pop("timings", None)
+    """A record dict without its wall-clock fields (everything else must match)."""
+    if isinstance(d, dict):
+        return {k: _strip(v) for k, v in d.items() if k not in WALL_CLOCK_KEYS}
+    if isinstance(d, list):
+        return [_strip(x) for x in d]
     return d
 
 
@@ -110,8 +115,12 @@ class _Stop(Exception):
 
 @pytest.mark.slow
 def test_interrupt_and_resume_gives_identical_records(tmp_path):
-    """Stop after step 4 (mid day 2), resume: the same records as one clean run."""
-    sc = _scenario(days=2, steps=4)
+    """Stop after step 4 (mid day 1), resume: the same records as one clean run.
+
+    Three days of three steps: the resumed part includes a day end (learning
+    on the day's data from before and after the cut) and a whole later day.
+    """
+    sc = _scenario(days=3, steps=3)
     run_episode(sc, tmp_path / "clean", progress=False)
 
     def stop(index):
