@@ -17,7 +17,7 @@ from pathlib import Path
 Command = tuple[str, Callable[[argparse.ArgumentParser], None], Callable[[argparse.Namespace], int]]
 
 # Modules holding further ``COMMANDS`` lists, in help order.
-COMMAND_MODULES = ("pact_drake.commands", "pact_drake.viewer")
+COMMAND_MODULES = ("pact_drake.commands", "pact_drake.recording")
 
 
 class UsageError(Exception):

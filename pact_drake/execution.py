@@ -422,6 +422,21 @@ class AssistanceExecutor:
             st.advance(self.config.settle_time_s)
         return "ok"
 
+    def _recover(self) -> None:
+        """After a failed execution: open the hand and plan the arm back to stow."""
+        st, m = self.station, self.model
+        try:
+            self._sync_world()
+            q = st.fetch_positions()
+            q_stow = m.with_gripper(m.with_base(m.stow, q[m.base]), 0.0)
+            plan = ArmPlanner(self.world, self.config, self.seed).plan(q, [q_stow], "recover")
+            traj = expand(plan.timed.trajectory, m.arm_torso, q)
+            st.command_trajectory(traj)
+            st.advance(traj.end_time() - traj.start_time() + 0.1)
+        except (PlanningTimeout, InvalidEndpoint, RetimeError) as exc:
+            log.warning("could not return to stow after a failure: %s", exc)
+            st.hold_fetch()
+
     def _carry_kinematically(self, X_GO: RigidTransform, object_id: str) -> None:
         self.station.set_object_pose(object_id, self.station.X_WG().multiply(X_GO))
 

@@ -3,9 +3,11 @@
 Every episode is fully determined by its :class:`~pact_drake.protocol.EpisodeSpec`
 (its scenario, seed and overrides), so a sweep gives the same records whether
 it runs serially, in ``spawn`` worker processes, or on Ray: every episode
-runs with one torch thread (serial runs set it in the calling process too),
-and the sentence embeddings do not depend on batching
-(:mod:`pact_drake.embedding`). Each episode
+runs in a fresh process (a spawn worker or Ray worker used for one task
+only, also when ``workers == 1``) with one torch/BLAS thread, and the
+sentence embeddings do not depend on batching (:mod:`pact_drake.embedding`).
+(Two episodes run one after the other in one process were seen to differ
+from fresh-process runs in the last float32 bits of the intent scores.) Each episode
 writes its own run directory ``<out>/<spec.run_name>``; an episode that
 fails is reported (its error and log) and the sweep goes on.
 
@@ -135,19 +137,18 @@ def run_specs(
         if ray_address is not None:
             ray = _ray(ray_address)
             ray.init(address=ray_address, ignore_reinit_error=True)
-            remote = ray.remote(num_cpus=1)(_ray_run_spec)
+            remote = ray.remote(num_cpus=1, max_calls=1)(_ray_run_spec)
             pending = {remote.remote(d, out, resume): i for i, d in enumerate(dicts)}
             while pending:
                 ready, _ = ray.wait(list(pending), num_returns=1)
                 for ref in ready:
                     done(pending.pop(ref), ray.get(ref))
-        elif workers <= 1:
-            _limit_threads()  # as in the workers: one torch thread, the same numbers
-            for i, d in enumerate(dicts):
-                done(i, run_spec(d, out, resume))
         else:
+            # Every episode in a fresh spawn process (one per task), serial or not:
+            # identical conditions whatever the worker count.
             ctx = mp.get_context("spawn")
-            with ctx.Pool(processes=workers, initializer=_worker_init) as pool:
+            with ctx.Pool(processes=max(1, workers), initializer=_worker_init,
+                          maxtasksperchild=1) as pool:
                 jobs = [pool.apply_async(run_spec, (d, out, resume)) for d in dicts]
                 remaining = dict(enumerate(jobs))
                 while remaining:

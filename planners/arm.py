@@ -173,4 +173,6 @@ class ArmPlanner:
             is_valid=valid,
             check_step_s=self.config.check_step_s,
             name=name,
+            lower=self.lower,
+            upper=self.upper,
         )

@@ -57,13 +57,23 @@ class InvalidEndpoint(RuntimeError):
         super().__init__(f"{which} configuration of motion '{goal}' is invalid (collision)")
 
 
+# Planners that grow their roadmap in a second thread: that thread calls the Python
+# validity checker while solve() holds the GIL in the calling thread -> deadlock.
+THREADED_PLANNERS = ("PRM", "PRMstar")
+
+
 def planner_class(name: str) -> type:
-    """Resolve an OMPL geometric planner by name (``RRTConnect``, ``PRM``, ...)."""
+    """Resolve an OMPL geometric planner by name (``RRTConnect``, ``RRTstar``, ...)."""
     cls = getattr(og, name, None)
+    usable = [n for n in PLANNER_NAMES if n not in THREADED_PLANNERS]
     if name not in PLANNER_NAMES or cls is None:
         raise ValueError(
-            f"unknown OMPL planner '{name}'; valid geometric planners include: "
-            + ", ".join(PLANNER_NAMES)
+            f"unknown OMPL planner '{name}'; valid geometric planners include: " + ", ".join(usable)
+        )
+    if name in THREADED_PLANNERS:
+        raise ValueError(
+            f"OMPL planner '{name}' builds its roadmap in a second thread, which deadlocks "
+            f"with Python validity checks (solve holds the GIL); use one of: " + ", ".join(usable)
         )
     return cls
 

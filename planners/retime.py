@@ -189,10 +189,14 @@ def retime_path(
     name: str,
     densify_step: float = 0.1,
     grid_points: int = 100,
+    lower: np.ndarray | None = None,
+    upper: np.ndarray | None = None,
+    bound_tolerance: float = 1e-5,
 ) -> RetimeResult:
     """Time ``path`` (n, dim) with TOPP-RA; the result is checked collision-free.
 
-    ``vel_limits``/``acc_limits`` are per-dimension magnitudes. Raises
+    ``vel_limits``/``acc_limits`` are per-dimension magnitudes; ``lower``/``upper``
+    (optional) are position bounds the samples must respect. Raises
     RetimeError if neither the spline nor the segment-wise timing is valid.
     """
     started = time.perf_counter()
@@ -204,9 +208,14 @@ def retime_path(
         return RetimeResult(traj, 1e-3, "static", time.perf_counter() - started)
 
     def checked(traj: PiecewisePolynomial) -> bool:
+        samples = sample_trajectory(traj, check_step_s)
+        if lower is not None and np.any(samples < np.asarray(lower) - bound_tolerance):
+            return False
+        if upper is not None and np.any(samples > np.asarray(upper) + bound_tolerance):
+            return False
         if is_valid is None:
             return True
-        return all(is_valid(q) for q in sample_trajectory(traj, check_step_s))
+        return all(is_valid(q) for q in samples)
 
     candidates: list[tuple[str, Callable[[], PiecewisePolynomial]]] = [
         (

@@ -60,11 +60,27 @@ def register(spec: MethodSpec, *, replace: bool = False) -> MethodSpec:
     return spec
 
 
+_prompting_registered = False
+
+
+def _ensure_prompting() -> None:
+    """Register the LLM prompting methods (reasoning.prompting) on first use."""
+    global _prompting_registered
+    if _prompting_registered:
+        return
+    _prompting_registered = True
+    from reasoning.prompting import register_all
+
+    register_all()
+
+
 def list_methods(kind: str | None = None) -> list[str]:
+    _ensure_prompting()
     return [name for name, spec in METHODS.items() if kind is None or spec.kind == kind]
 
 
 def get_method(name: str) -> MethodSpec:
+    _ensure_prompting()
     if name not in METHODS:
         raise ValueError(f"unknown method '{name}'; valid methods: {', '.join(METHODS)}")
     return METHODS[name]

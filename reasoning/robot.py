@@ -405,8 +405,11 @@ class Robot:
 
     # ------------------------------------------------------------ day end
     def _refresh_personas(self) -> None:
+        """Rebuild the personas from the days already closed (as end_of_day saw them)."""
         personas: dict[str, Persona] = {}
         for r in self.history.records:
+            if r.day >= self.days_trained:
+                continue
             p = personas.setdefault(r.person_label, Persona(Counter(), {}, Counter()))
             if r.intent_id:
                 p.intent_counts[r.intent_id] += 1
@@ -433,8 +436,8 @@ class Robot:
                 stats[f"{stage}_policy/seconds"] = time.perf_counter() - t1
         finally:
             torch.set_num_threads(threads)
-        self._refresh_personas()
         self.days_trained = day + 1
+        self._refresh_personas()
         stats["history_records"] = float(len(self.history))
         stats["seconds"] = time.perf_counter() - t0
         return stats

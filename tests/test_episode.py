@@ -85,8 +85,12 @@ def test_type2_observation_hides_task_text(tmp_path):
 @pytest.mark.slow
 @pytest.mark.parametrize("method", _methods())
 def test_one_day_every_method(tmp_path, method):
-    result = run_episode(_scenario(method=method, steps=3), tmp_path / "run", progress=False)
-    assert len(result.records) == 3
+    from reasoning.methods import get_method
+
+    # prompting methods call the in-process SmolLM2 up to 19 times a decision: one step
+    steps = 1 if get_method(method).needs_backend else 3
+    result = run_episode(_scenario(method=method, steps=steps), tmp_path / "run", progress=False)
+    assert len(result.records) == steps
     assert all(not r.errors for r in result.records), [r.errors for r in result.records]
     assert {r.method for r in result.records} == {method}
 

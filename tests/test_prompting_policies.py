@@ -2,7 +2,8 @@
 
 Each policy decides at the 24 points of one synthetic day (12 hours x intent
 and task stage) through the OpenAI client against a llama.cpp server running
-SmolLM2-135M. ``PACT_LLM_TEST_DECISIONS`` shortens the day for local work.
+SmolLM2-135M. ``PACT_LLM_TEST_DECISIONS`` shortens the day for local work;
+the multi-step policies run ``PACT_LLM_TEST_MULTI_DECISIONS`` (default 8) points.
 """
 
 from __future__ import annotations
@@ -27,6 +28,9 @@ from reasoning.prompting.parse import (
 from reasoning.prompting.prompts import system_message
 
 N_DECISIONS = int(os.environ.get("PACT_LLM_TEST_DECISIONS", "24"))
+# Multi-step policies (5-19 calls a decision) run the first 4 hours of the day by default
+# to keep the LLM tests near 8 minutes on 2 cores; set 24 for the whole day.
+N_MULTI_DECISIONS = int(os.environ.get("PACT_LLM_TEST_MULTI_DECISIONS", "8"))
 # Small answers keep a day of 19-call UoT decisions within a few minutes on 2 cores.
 TEST_CONFIG = PromptingConfig(decision_max_tokens=16, step_max_tokens=24, score_max_tokens=3)
 
@@ -128,17 +132,17 @@ def _expected_calls(name: str, info: dict) -> set[int]:
     )
 
 
-def _run_policy_day(name: str, base_url: str, tmp_path=None):
+def _run_policy_day(name: str, base_url: str, tmp_path=None, n: int = N_DECISIONS):
     backend = OpenAIBackend(base_url=base_url, timeout_s=300.0)
     if tmp_path is not None:
         backend = CachedBackend(backend, tmp_path, "read_write")
     cls = PROMPTING_POLICIES[name]
     policies = {st: cls(st, 5, TEST_CONFIG, backend) for st in Stage.ALL}
-    return run_day(policies, synthetic_day(3)[:N_DECISIONS]), backend
+    return run_day(policies, synthetic_day(3)[:n]), backend
 
 
-def _check_day(name: str, results) -> None:
-    assert len(results) == N_DECISIONS
+def _check_day(name: str, results, n: int = N_DECISIONS) -> None:
+    assert len(results) == n
     spent = 0
     for ctx, decision, asked in results:
         info = decision.info
@@ -181,8 +185,8 @@ def test_single_step_policy_day(name, llm_server, tmp_path):  # noqa: F811
 @pytest.mark.slow
 @pytest.mark.parametrize("name", ["ASK-ProactiveCoT", "ASK-ToT", "ASK-UoT"])
 def test_multi_step_policy_day(name, llm_server):  # noqa: F811
-    results, _ = _run_policy_day(name, llm_server.base_url)
-    _check_day(name, results)
+    results, _ = _run_policy_day(name, llm_server.base_url, n=N_MULTI_DECISIONS)
+    _check_day(name, results, N_MULTI_DECISIONS)
     if name == "ASK-ToT":
         for _, d, _ in results:
             assert len(d.info["branch_scores"]) == TEST_CONFIG.depth

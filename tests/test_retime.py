@@ -50,7 +50,11 @@ def test_segment_fallback_follows_polyline_when_spline_cuts_a_corner():
         return not (q[0] < 0.999 and q[1] > 0.001)
 
     result = retime_path(
-        path, vel_limits=np.ones(2), acc_limits=np.ones(2), is_valid=valid, check_step_s=0.01,
+        path,
+        vel_limits=np.ones(2),
+        acc_limits=np.ones(2),
+        is_valid=valid,
+        check_step_s=0.01,
         name="corner",
     )
     assert result.method == "segments"
@@ -63,6 +67,10 @@ def test_colliding_path_raises():
     path = np.array([[0.0, 0.0], [1.0, 0.0]])
     with pytest.raises(RetimeError, match="blocked"):
         retime_path(
-            path, vel_limits=np.ones(2), acc_limits=np.ones(2),
-            is_valid=lambda q: abs(q[0] - 0.5) > 0.05, check_step_s=0.01, name="blocked",
+            path,
+            vel_limits=np.ones(2),
+            acc_limits=np.ones(2),
+            is_valid=lambda q: abs(q[0] - 0.5) > 0.05,
+            check_step_s=0.01,
+            name="blocked",
         )

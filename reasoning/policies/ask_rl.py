@@ -299,6 +299,12 @@ class PPOLearner:
             "obs_mean": self.obs_rms.mean.tolist(),
             "obs_var": self.obs_rms.var.tolist(),
             "obs_count": self.obs_rms.count,
+            # today's transitions, so a mid-day resume trains on the whole day
+            "buffer": [
+                [obs.tolist(), action, log_prob, value, reward]
+                for obs, action, log_prob, value, reward in self.buffer
+            ],
+            "raw_obs": [x.tolist() for x in self.raw_obs],
         }
 
     def load_state_dict(self, state: dict[str, Any], kind: str) -> None:
@@ -319,7 +325,16 @@ class PPOLearner:
         self.obs_rms.var = np.asarray(var, np.float64)
         self.obs_rms.count = float(state.get("obs_count", 0.0))
         self.n_updates = int(state.get("n_updates", 0))
-        self.buffer, self.raw_obs = [], []
+        try:
+            self.buffer = [
+                (np.asarray(o, np.float32), int(a), float(lp), float(v), float(r))
+                for o, a, lp, v, r in state.get("buffer", [])
+            ]
+            self.raw_obs = [np.asarray(x, np.float64) for x in state.get("raw_obs", [])]
+        except (TypeError, ValueError) as exc:
+            raise PolicyCheckpointError(f"{kind} checkpoint: malformed day buffer: {exc}") from exc
+        if len(self.buffer) != len(self.raw_obs):
+            raise PolicyCheckpointError(f"{kind} checkpoint: buffer and raw_obs lengths differ")
 
 
 class AskRLPolicy(AskPolicy):

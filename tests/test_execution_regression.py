@@ -1,0 +1,111 @@
+"""Regression table of physical pick-and-place goals (Drake physics and kinematic).
+
+Every goal must succeed in physics fidelity under a fixed seed; physics and
+kinematic fidelity must agree; unreachable goals fail with their reason without
+crashing and leave the robot collision-free; the same seed gives the same plan
+and the same final poses.
+"""
+
+import numpy as np
+import pytest
+
+from pact_drake.execution import AssistanceExecutor, build_assistance_station
+from pact_drake.scenario import load_scenario
+from pact_drake.world import Assistance, Goal
+from planners.retime import sample_trajectory
+
+SEED = 20260613
+
+# (scene, object, target): low and high shelf levels, cross-room transports.
+TABLE = {
+    "apartment": [
+        ("red_mug", "dining_table"),  # the users' canonical goal
+        ("chips_can", "dining_table"),  # from the pantry's low shelf
+        ("green_book", "coffee_table"),  # from the bookshelf's top shelf, cross-room
+        ("phone", "coffee_table"),
+    ],
+    "loft": [
+        ("red_mug", "sofa"),  # kitchen -> living room
+        ("cracker_box", "coffee_table"),
+        ("tea_box", "bathroom_counter"),  # from the pantry's top shelf, cross-room
+    ],
+    "cottage": [
+        ("tv_remote", "bed"),  # cross-room
+        ("gray_socks", "bread_counter"),  # cross-room
+        ("white_bowl", "kitchen_table"),
+    ],
+}
+UNREACHABLE = [("old_teddy_bear", "dining_table"), ("model_car", "dining_table")]
+
+pytestmark = pytest.mark.slow
+
+
+def _executor(scene: str, fidelity: str) -> AssistanceExecutor:
+    scenario = load_scenario("default", [f"station.scene={scene}"])
+    station = build_assistance_station(scenario)
+    return AssistanceExecutor(station, scenario.planning, SEED, fidelity)
+
+
+def _run(scene: str, fidelity: str, goals) -> tuple[AssistanceExecutor, list]:
+    executor = _executor(scene, fidelity)
+    outcome = executor.execute(Assistance(tuple(Goal("pick_place", o, r) for o, r in goals)))
+    return executor, list(outcome.goals)
+
+
+@pytest.fixture(scope="module")
+def physics_results():
+    return {scene: _run(scene, "physics", goals)[1] for scene, goals in TABLE.items()}
+
+
+@pytest.fixture(scope="module")
+def kinematic_results():
+    return {scene: _run(scene, "kinematic", goals)[1] for scene, goals in TABLE.items()}
+
+
+def test_table_has_ten_goals_in_three_scenes():
+    assert sum(len(g) for g in TABLE.values()) >= 10 and len(TABLE) >= 3
+
+
+@pytest.mark.parametrize("scene", list(TABLE))
+def test_every_goal_succeeds_in_physics(physics_results, scene):
+    failed = [
+        (g.goal.object_id, g.goal.receptacle, g.reason)
+        for g in physics_results[scene]
+        if not g.success
+    ]
+    assert not failed, f"{scene}: failed goals {failed}"
+
+
+def test_physics_and_kinematic_agree(physics_results, kinematic_results):
+    for scene in TABLE:
+        physics = [g.success for g in physics_results[scene]]
+        kinematic = [g.success for g in kinematic_results[scene]]
+        assert physics == kinematic, scene
+        for p, k in zip(physics_results[scene], kinematic_results[scene], strict=True):
+            if p.success:  # both end on the target, close to the same spot
+                assert np.linalg.norm(np.subtract(p.final_position, k.final_position)) < 0.05
+
+
+def test_unreachable_goals_fail_with_reason_and_robot_stays_safe():
+    executor, outcomes = _run("apartment", "kinematic", UNREACHABLE)
+    reasons = {g.goal.object_id: g.reason for g in outcomes}
+    assert reasons["old_teddy_bear"] == "unreachable"
+    assert reasons["model_car"] in ("no_ik", "unreachable")
+    assert not any(g.success for g in outcomes)
+    bad = executor.execute_goal(Goal("pick_place", "no_such_object", "dining_table"))
+    assert bad.reason == "not_found" and not bad.success
+    station = executor.station
+    executor.world.sync_from(station.plant, station.plant_context())
+    assert executor.world.is_free(station.fetch_positions())
+
+
+def test_same_seed_same_trajectory_and_final_poses():
+    runs = []
+    for _ in range(2):
+        executor, outcomes = _run("apartment", "kinematic", [("red_mug", "dining_table")])
+        samples = np.vstack(
+            [sample_trajectory(s.trajectory, 0.1) for s in executor.last_plan.segments]
+        )
+        runs.append((samples, outcomes[0].final_position, outcomes[0].final_rpy))
+    np.testing.assert_array_equal(runs[0][0], runs[1][0])
+    assert runs[0][1] == runs[1][1] and runs[0][2] == runs[1][2]
