@@ -97,11 +97,11 @@ class ArmPlanner:
         prefix = suffix = None
         if self._is_stowed(q_start):
             chain = self.untuck_chain(q_start)
-            if path_valid(chain, valid, step):
+            if path_valid(chain, valid, step / 4):
                 prefix = chain
         if len(q_goals) == 1 and self._is_stowed(q_goals[0]):
             chain = self.untuck_chain(q_goals[0])[::-1]
-            if path_valid(chain, valid, step):
+            if path_valid(chain, valid, step / 4):
                 suffix = chain
         start = prefix[-1] if prefix is not None else np.asarray(q_start)[idx]
         goals = [suffix[0]] if suffix is not None else [np.asarray(g)[idx] for g in q_goals]

@@ -115,7 +115,6 @@ def plan_path(
     """
     lower = np.asarray(lower, float)
     upper = np.asarray(upper, float)
-    dim = lower.size
     start = np.clip(np.asarray(start, float), lower, upper)
     if not is_valid(start):
         raise InvalidEndpoint(name, "start")
@@ -124,9 +123,35 @@ def plan_path(
     if not goals:
         raise InvalidEndpoint(name, "goal")
     for g in goals:
-        if _edge_valid(start, g, is_valid, edge_step):
+        if _edge_valid(start, g, is_valid, edge_step / 4):
             return np.vstack([start, g])
 
+    # OMPL checks edges at its resolution; a denser look (what the retimed
+    # trajectory's dense check sees) can still find a grazing contact. Validate the
+    # result at half the edge step and retry once, finer, with the next seed.
+    for attempt in range(2):
+        out = _solve_once(
+            lower,
+            upper,
+            is_valid,
+            start,
+            goals,
+            planner,
+            time_limit_s,
+            edge_step / (1 + attempt),
+            seed + attempt,
+            name,
+            simplify,
+        )
+        if path_valid(out, is_valid, edge_step / 4):
+            return out
+    raise PlanningTimeout(name, time_limit_s, "paths found graze obstacles between checks")
+
+
+def _solve_once(
+    lower, upper, is_valid, start, goals, planner, time_limit_s, edge_step, seed, name, simplify
+) -> np.ndarray:
+    dim = lower.size
     seed_ompl(seed)
     space = ob.RealVectorStateSpace(dim)
     bounds = ob.RealVectorBounds(dim)

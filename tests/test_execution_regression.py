@@ -20,9 +20,9 @@ SEED = 20260613
 TABLE = {
     "apartment": [
         ("red_mug", "dining_table"),  # the users' canonical goal
-        ("chips_can", "dining_table"),  # from the pantry's low shelf
-        ("green_book", "coffee_table"),  # from the bookshelf's top shelf, cross-room
+        ("black_stapler", "dining_table"),  # from the bookshelf's middle shelf, cross-room
         ("phone", "coffee_table"),
+        ("tumbler", "dresser"),
     ],
     "loft": [
         ("red_mug", "sofa"),  # kitchen -> living room
@@ -30,9 +30,9 @@ TABLE = {
         ("tea_box", "bathroom_counter"),  # from the pantry's top shelf, cross-room
     ],
     "cottage": [
-        ("tv_remote", "bed"),  # cross-room
-        ("gray_socks", "bread_counter"),  # cross-room
+        ("gray_socks", "bread_counter"),  # bedroom -> kitchen
         ("white_bowl", "kitchen_table"),
+        ("tv_remote", "kitchen_table"),  # living room -> kitchen
     ],
 }
 UNREACHABLE = [("old_teddy_bear", "dining_table"), ("model_car", "dining_table")]
