@@ -5,10 +5,18 @@
 (Run it as a module: benchmarks/logging.py would shadow the standard library
 if the script were run by path.)
 
-Goals are drawn (from the seed) across all scenes: an object on an open surface or
-a shelf, carried to an open surface at a reachable height in another place (the
-deliberately unreachable receptacles are excluded). Each fidelity runs the same
-goals. Prints success rate and the median / p95 of base and arm planning, IK,
+Goals are drawn (from the seed) across all scenes and are FEASIBLE by this rule
+(:func:`feasible_pair`): the source and target receptacles are reachable kinds
+(not wardrobe tops or display cases) with surfaces between 0.3 and 1.2 m; an
+object under a shelf board (a receptacle with a clearance) must have a side grasp
+(the gripper cannot reach down under a board) that approaches from an accessible
+side (scene_rules.accessible_sides) and holds the object at least 7 cm above the
+surface (the wrist, about 6 cm in radius, passes over the shelf's front edge at
+that height); a shelf target needs such a side grasp too, and clearance >= object
+height + 0.12 m gripper headroom (SceneRules); the target surface must be wider
+than the object's footprint circle plus the edge margins.
+Each fidelity runs the same goals; success is reported on these goals.
+Prints success rate and the median / p95 of base and arm planning, IK,
 TOPP-RA, trajectory duration, the physics real-time factor and wall time per goal.
 """
 
@@ -25,7 +33,58 @@ from pact_drake.catalog import is_reachable_receptacle, list_scenes, load_object
 from pact_drake.execution import AssistanceExecutor, build_assistance_station
 from pact_drake.scenario import load_scenario
 from pact_drake.world import Goal
+from planners.grasp import free_sides
 from planners.grasp_geometry import grasp_candidates
+
+PLACE_MARGIN = 0.05  # PlanningConfig.place_edge_margin_m
+HEADROOM = 0.12  # SceneRules.gripper_headroom
+WRIST_CLEARANCE = 0.07  # side-grasp height above a shelf surface the wrist needs
+
+
+def _side_grasp_from(cat, rec, kind, yaw: float) -> bool:
+    """A side grasp of the object (at ``yaw`` on ``rec``) from an accessible side, high enough."""
+    normals = [np.array(sd.normal) for sd in free_sides(cat, rec)]
+    c, s = np.cos(yaw), np.sin(yaw)
+    for cand in grasp_candidates(kind):
+        if cand.is_top:
+            continue
+        if kind.size[2] / 2 + cand.X_OG.translation()[2] < WRIST_CLEARANCE:
+            continue
+        a = cand.approach_O
+        a_W = np.array([c * a[0] - s * a[1], s * a[0] + c * a[1]])
+        if any(float(a_W @ -n) >= 0.5 for n in normals):
+            return True
+    return False
+
+
+def _is_table_height(rec) -> bool:
+    return is_reachable_receptacle(rec) and 0.3 <= rec.center[2] <= 1.2
+
+
+def feasible_source(cat, rec, obj, kind) -> bool:
+    """The object can be picked from ``rec`` (see the module docstring)."""
+    if not _is_table_height(rec) or not grasp_candidates(kind):
+        return False
+    return rec.clearance is None or _side_grasp_from(cat, rec, kind, rec.yaw + obj.yaw)
+
+
+def feasible_target(cat, rec, kind) -> bool:
+    """The object can be set down on ``rec`` (see the module docstring)."""
+    if not _is_table_height(rec):
+        return False
+    radius = 0.5 * float(np.hypot(kind.size[0], kind.size[1]))
+    if kind.shape != "box":
+        radius = kind.size[0] / 2
+    if min(rec.extent) < 2 * (radius + PLACE_MARGIN):
+        return False
+    if rec.clearance is None:
+        return True
+    if rec.clearance < kind.size[2] + HEADROOM:
+        return False
+    # The object is set down at a yaw that lines a side grasp up with the base.
+    return any(
+        _side_grasp_from(cat, rec, kind, yaw) for yaw in (0.0, np.pi / 2, np.pi, -np.pi / 2)
+    )
 
 
 def feasible_goals(n: int, seed: int) -> list[tuple[str, Goal]]:
@@ -35,28 +94,23 @@ def feasible_goals(n: int, seed: int) -> list[tuple[str, Goal]]:
     for scene in list_scenes():
         cat = load_scene(scene)
         recs = {r.id: r for r in cat.receptacles}
-        targets = [
-            r
-            for r in cat.receptacles
-            if is_reachable_receptacle(r)
-            and r.clearance is None
-            and 0.4 <= r.center[2] <= 1.2
-            and min(r.extent) >= 0.4
-        ]
-        objects = [
-            o
-            for o in cat.objects
-            if is_reachable_receptacle(recs[o.receptacle]) and grasp_candidates(kinds[o.kind])
-        ]
-        pools[scene] = (objects, targets)
+        pairs = []
+        for o in cat.objects:
+            kind = kinds[o.kind]
+            if not feasible_source(cat, recs[o.receptacle], o, kind):
+                continue
+            targets = [
+                r for r in cat.receptacles if r.id != o.receptacle and feasible_target(cat, r, kind)
+            ]
+            if targets:
+                pairs.append((o, targets))
+        pools[scene] = pairs
     scenes = sorted(pools)
     goals = []
     for k in range(n):
         scene = scenes[k % len(scenes)]
-        objects, targets = pools[scene]
-        obj = objects[rng.integers(len(objects))]
-        choices = [t for t in targets if t.id != obj.receptacle]
-        target = choices[rng.integers(len(choices))]
+        obj, targets = pools[scene][rng.integers(len(pools[scene]))]
+        target = targets[rng.integers(len(targets))]
         goals.append((scene, Goal("pick_place", obj.id, target.id)))
     return goals
 
@@ -86,6 +140,7 @@ def run(fidelity: str, goals, seed: int) -> dict[str, list[float]]:
             if not out.success:
                 stats["failures"].append(
                     f"{scene}:{goal.object_id}->{goal.receptacle}:{out.reason}"
+                    f" ({getattr(executor, 'last_failure', '')})"
                 )
             t = executor.last_timings
             if out.success or t:

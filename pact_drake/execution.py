@@ -6,7 +6,11 @@ mirroring the station's current state: the pick standoff and grasp IK, the
 place spot, standoff and IK, then the motions: navigate (arm stowed), open,
 pre-grasp, approach, close, lift, carry posture, transport (navigate holding),
 pre-place, lower, release, retreat, stow, each timed by TOPP-RA and densely
-collision-checked. Only a complete plan is executed, so a planning failure
+collision-checked. The carry posture is chosen before the place standoff (the
+standoff must be free for the robot carrying the object in it), and the arm
+stows with the torso left at (at least) the untuck height: the torso moves at
+only 0.1 m/s, so it is not lowered and raised again between goals. Only a
+complete plan is executed, so a planning failure
 (no_ik, planning_timeout, unreachable, not_found) leaves the robot where it
 was, stowed and collision-free.
 
@@ -34,7 +38,7 @@ from pydrake.trajectories import PiecewisePolynomial
 
 from pact_drake.catalog import receptacle_under
 from pact_drake.world import Assistance, Goal, GoalOutcome, Outcome
-from planners.arm import ArmPlanner
+from planners.arm import UNTUCK_TORSO, ArmPlanner
 from planners.base import BasePlanner
 from planners.collision import PlanningWorld
 from planners.config import PlanningConfig
@@ -197,6 +201,7 @@ class AssistanceExecutor:
         self.goal_count = 0
         self.last_plan: GoalPlan | None = None
         self.last_timings: dict[str, float] = {}
+        self.last_failure = ""
 
     # ------------------------------------------------------------ public
 
@@ -211,6 +216,7 @@ class AssistanceExecutor:
         self.goal_count += 1
         key = f"goal{self.goal_count}:{goal.object_id}->{goal.receptacle}"
         self.last_timings = {}
+        self.last_failure = ""
         try:
             self._check_goal(goal)
             self._sync_world()
@@ -293,13 +299,15 @@ class AssistanceExecutor:
         try:
             # 0. stow first if the arm is out (e.g. after an earlier failure).
             q_stow_here = m.with_gripper(m.with_base(m.stow, q[m.base]), 0.0)
-            if np.max(np.abs(q[m.arm_torso] - q_stow_here[m.arm_torso])) > 1e-3:
+            q_stow_here[m.torso] = q[m.torso]
+            if np.max(np.abs(q[m.arm] - q_stow_here[m.arm])) > 1e-3:
                 q = add_arm(arm.plan(q, [q_stow_here], f"{key}/stow first"), q, "stow first")
             if np.max(np.abs(q[m.gripper])) > 1e-3:
                 q = add_gripper(q, 0.0, "close gripper")
             t0 = time.perf_counter()
             ik0 = grasp.ik.solve_time_s
-            pick = grasp.plan_pick(goal.object_id)
+            target = self.station.catalog.receptacle(goal.receptacle)
+            pick = grasp.plan_pick(goal.object_id, target=target)
             timings["ik_s"] += grasp.ik.solve_time_s - ik0
             timings["pick_search_s"] = time.perf_counter() - t0
             cand = pick.candidate
@@ -321,10 +329,10 @@ class AssistanceExecutor:
             # 4. carry posture, transport, place.
             t0 = time.perf_counter()
             ik0 = grasp.ik.solve_time_s
-            place = grasp.plan_place(pick, goal.receptacle)
+            q_carry = self._carry_posture(grasp, q, cand)
+            place = grasp.plan_place(pick, goal.receptacle, carry=q_carry)
             timings["ik_s"] += grasp.ik.solve_time_s - ik0
             timings["place_search_s"] = time.perf_counter() - t0
-            q_carry = self._carry_posture(grasp, q, cand)
             q = add_arm(arm.plan(q, [q_carry], f"{key}/carry"), q, "carry")
             q = add_base(base.plan(q, place.base, f"{key}/transport"), q, "transport")
             q = add_arm(arm.plan(q, [place.q_preplace], f"{key}/pre-place"), q, "pre-place")
@@ -334,7 +342,12 @@ class AssistanceExecutor:
             with w.without_object(goal.object_id):
                 q = add_gripper(q, cand.open_half_gap, "open gripper", event="release")
                 q = add_arm(arm.straight(q, place.q_retreat, f"{key}/retreat"), q, "retreat")
+            # Stow with the torso where it is (the torso is slow: 0.1 m/s).
             q_stow = m.with_gripper(m.with_base(m.stow, place.base), cand.open_half_gap)
+            # At least the untuck height: the tuck chain raises it there anyway.
+            q_stow[m.torso] = np.maximum(q[m.torso], UNTUCK_TORSO)
+            if not w.is_free(q_stow):
+                q_stow[m.torso] = m.stow[m.torso]
             q = add_arm(arm.plan(q, [q_stow], f"{key}/stow"), q, "stow")
             q = add_gripper(q, 0.0, "close gripper")
         except GraspFailure as exc:

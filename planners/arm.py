@@ -45,6 +45,20 @@ def joint_limits(
     return lo, hi, vel
 
 
+def shortcut(path: np.ndarray, valid, step: float) -> np.ndarray:
+    """Greedy shortcut: from each kept waypoint jump to the farthest one a
+    collision-free straight edge (checked every ``step``) reaches."""
+    out = [path[0]]
+    i = 0
+    while i < len(path) - 1:
+        j = len(path) - 1
+        while j > i + 1 and not path_valid(np.vstack([path[i], path[j]]), valid, step):
+            j -= 1
+        out.append(path[j])
+        i = j
+    return np.array(out)
+
+
 class ArmPlanner:
     def __init__(self, world: PlanningWorld, config: PlanningConfig, seed: int) -> None:
         planner_class(config.arm_planner)  # fail early on a bad name
@@ -126,7 +140,7 @@ class ArmPlanner:
             )
             if p is not None
         ]
-        path = np.vstack(parts)
+        path = shortcut(np.vstack(parts), valid, step / 2)
         timed = self.retime(path, valid, name)
         return ArmPlan(path, timed, time.perf_counter() - started)
 

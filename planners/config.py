@@ -31,6 +31,7 @@ class PlanningConfig:
         place_drop_m: the object is released this far above the surface (m).
         place_samples: candidate spots sampled on the target surface.
         place_edge_margin_m: keep placed objects this far in from the surface edge.
+        place_edge_reach_m: place spots lie at most this far in from an accessible edge.
         object_clearance_m: keep placed objects this far from other objects.
         carry_height_m: grasp-frame height while carrying an object.
         gripper_time_s: duration of a gripper open/close motion.
@@ -59,6 +60,7 @@ class PlanningConfig:
     place_drop_m: float = 0.02
     place_samples: int = 6
     place_edge_margin_m: float = 0.05
+    place_edge_reach_m: float = 0.30
     object_clearance_m: float = 0.03
     carry_height_m: float = 1.05
     gripper_time_s: float = 0.6

@@ -11,15 +11,18 @@ accessible sides, and solves pre-place, place and retreat.
 
 from __future__ import annotations
 
+import contextlib
 import math
+from collections.abc import Iterator
 from dataclasses import dataclass
 
 import numpy as np
 from pydrake.math import RigidTransform, RollPitchYaw, RotationMatrix
 
 from pact_drake.catalog import receptacle_under, world_to_surface
-from pact_drake.world import ObjectKind, Receptacle
-from planners.collision import PlanningWorld
+from pact_drake.scene_rules import SceneRules, Side, accessible_sides, nav_grid
+from pact_drake.world import ObjectKind, Receptacle, SceneCatalog
+from planners.collision import _FAR_AWAY, PlanningWorld
 from planners.config import PlanningConfig
 from planners.grasp_geometry import GraspCandidate, grasp_candidates
 from planners.ik import FetchIK
@@ -27,6 +30,22 @@ from planners.ik import FetchIK
 BASE_RADIUS = 0.28
 SHOULDER_HEIGHT_RANGE = (0.78, 1.17)  # shoulder-lift joint height, torso down / up
 ARM_REACH = 0.95  # shoulder-lift joint to grasp frame, arm straight
+LEVEL_WRIST_BAND = 0.04  # wrist height band around the grasp frame under a board (m)
+
+
+_SIDES_CACHE: dict[tuple[int, str], list[Side]] = {}
+_GRID_CACHE: dict[int, object] = {}
+
+
+def free_sides(catalog: SceneCatalog, rec: Receptacle) -> list[Side]:
+    """The receptacle's accessible sides (scene_rules), cached per catalog and receptacle."""
+    key = (id(catalog), rec.id)
+    if key not in _SIDES_CACHE:
+        if id(catalog) not in _GRID_CACHE:
+            _GRID_CACHE[id(catalog)] = (catalog, nav_grid(catalog, SceneRules()))
+        grid = _GRID_CACHE[id(catalog)][1]
+        _SIDES_CACHE[key] = accessible_sides(catalog, rec, SceneRules(), grid)
+    return _SIDES_CACHE[key]
 
 
 class GraspFailure(RuntimeError):
@@ -67,25 +86,32 @@ def _yaw_of(vec: np.ndarray) -> float:
 
 
 def standoff_poses(
-    rec: Receptacle, p_target: np.ndarray, distances: tuple[float, ...], laterals: tuple[float, ...]
+    rec: Receptacle,
+    p_target: np.ndarray,
+    distances: tuple[float, ...],
+    laterals: tuple[float, ...],
+    sides: tuple[str, ...] | None = None,
 ) -> list[np.ndarray]:
     """Base poses (x, y, yaw) facing the receptacle's sides, best first.
 
     Sides nearer the target come first; along each side the base lines up
     with the target (plus lateral offsets), ``distance`` out from the edge.
+    ``sides`` (names "+x", "-x", "+y", "-y" in the surface frame) restricts
+    the sides used; None means all four.
     """
     c, s = math.cos(rec.yaw), math.sin(rec.yaw)
     ex, ey = np.array([c, s]), np.array([-s, c])
     centre = np.array(rec.center[:2])
     rel = np.asarray(p_target[:2]) - centre
-    sides = [
-        (ex, rec.extent[0] / 2, ey, rec.extent[1] / 2),
-        (-ex, rec.extent[0] / 2, ey, rec.extent[1] / 2),
-        (ey, rec.extent[1] / 2, ex, rec.extent[0] / 2),
-        (-ey, rec.extent[1] / 2, ex, rec.extent[0] / 2),
-    ]
+    all_sides = {
+        "+x": (ex, rec.extent[0] / 2, ey, rec.extent[1] / 2),
+        "-x": (-ex, rec.extent[0] / 2, ey, rec.extent[1] / 2),
+        "+y": (ey, rec.extent[1] / 2, ex, rec.extent[0] / 2),
+        "-y": (-ey, rec.extent[1] / 2, ex, rec.extent[0] / 2),
+    }
+    names = list(all_sides) if sides is None else [n for n in all_sides if n in sides]
     scored = []
-    for normal, half, along, along_half in sides:
+    for normal, half, along, along_half in (all_sides[n] for n in names):
         depth = half - float(rel @ normal)  # target's distance in from this edge
         u = float(np.clip(rel @ along, -along_half, along_half))
         for k, d in enumerate(distances):
@@ -139,23 +165,50 @@ class GraspPlanner:
             seeds.append(q)
         return seeds
 
-    def _solve(self, X_WG, q_fixed, seeds, accept) -> np.ndarray | None:
+    def _solve(self, X_WG, q_fixed, seeds, accept, level: bool = False) -> np.ndarray | None:
+        """IK within the budget; ``level`` first tries a level wrist (under shelf boards)."""
         if self.ik_budget <= 0:
             return None
         self.ik_budget -= len(seeds)
+        if level:
+            band = (-LEVEL_WRIST_BAND, LEVEL_WRIST_BAND)
+            sol = self.ik.solve(X_WG, q_fixed, seeds, accept=accept, level_band=band)
+            if sol is not None:
+                return sol
         return self.ik.solve(X_WG, q_fixed, seeds, accept=accept)
 
     def stowed_at(self, base: np.ndarray, half_gap: float = 0.0) -> np.ndarray:
         return self.model.with_gripper(self.model.with_base(self.model.stow, base), half_gap)
 
-    def base_free(self, base: np.ndarray) -> bool:
+    def base_free(self, base: np.ndarray, posture: np.ndarray | None = None) -> bool:
+        """The robot at ``base`` is inside a room and collision-free, stowed or in ``posture``."""
         if self.world.catalog.room_at((float(base[0]), float(base[1]))) is None:
             return False
-        return self.world.is_free(self.stowed_at(base))
+        q = self.stowed_at(base) if posture is None else self.model.with_base(posture, base)
+        return self.world.is_free(q)
 
-    def _standoffs(self, rec: Receptacle, p_target: np.ndarray) -> list[np.ndarray]:
-        cands = standoff_poses(rec, p_target, self.config.standoff_distances, (0.0, -0.2, 0.2))
-        return [b for b in cands if self.base_free(b)]
+    @contextlib.contextmanager
+    def robot_only(self) -> Iterator[None]:
+        """Temporarily hide a held object (standoff checks are for the stowed robot alone)."""
+        w = self.world
+        if w.held is None:
+            yield
+            return
+        with w.released(_FAR_AWAY):
+            yield
+
+    def _standoffs(
+        self, rec: Receptacle, p_target: np.ndarray, posture: np.ndarray | None = None
+    ) -> list[np.ndarray]:
+        """Free standoffs, on the accessible sides first, then (fallback) the others."""
+        names = tuple(sd.name for sd in free_sides(self.world.catalog, rec))
+        laterals = (0.0, -0.15, 0.15, -0.3, 0.3)
+        dist = self.config.standoff_distances
+        cands = standoff_poses(rec, p_target, dist, laterals, names) if names else []
+        others = tuple(n for n in ("+x", "-x", "+y", "-y") if n not in names)
+        if others:
+            cands += standoff_poses(rec, p_target, dist, laterals, others)
+        return [b for b in cands if self.base_free(b, posture)]
 
     def _edge_free(self, qa: np.ndarray, qb: np.ndarray) -> bool:
         step = self.config.edge_step_rad
@@ -171,6 +224,9 @@ class GraspPlanner:
         top_ok = room_above is None or room_above > 0.25
         if not top_ok:
             cands = [c for c in cands if not c.is_top]
+        if rec is not None and rec.clearance is not None:
+            # Under a board the forearm cannot come down from above: side grasps first.
+            return sorted(cands, key=lambda c: 1 if c.is_top else 0)
         return sorted(cands, key=lambda c: 0 if c.is_top else 1)
 
     def lift_height(self, kind: ObjectKind, rec: Receptacle | None) -> float:
@@ -181,8 +237,12 @@ class GraspPlanner:
 
     # ---------------------------------------------------------------- pick
 
-    def plan_pick(self, object_id: str) -> PickPlan:
-        """Standoff and configurations to pick ``object_id`` from where it is now."""
+    def plan_pick(self, object_id: str, target: Receptacle | None = None) -> PickPlan:
+        """Standoff and configurations to pick ``object_id`` from where it is now.
+
+        With a ``target`` under a clearance (a shelf) side grasps come first:
+        a top grasp cannot set the object down under a board.
+        """
         w = self.world
         kind = w.kinds[w.catalog.object(object_id).kind]
         X_WO = w.object_pose(object_id)
@@ -201,6 +261,10 @@ class GraspPlanner:
         lift = self.lift_height(kind, rec)
         self.ik_budget = self.config.ik_budget
         candidates = self._ordered_candidates(kind, rec)
+        if target is not None and target.clearance is not None:
+            candidates = [c for c in candidates if not c.is_top] + [
+                c for c in candidates if c.is_top
+            ]
         for base in standoffs[: self.config.max_standoffs]:
             forward = np.array([math.cos(base[2]), math.sin(base[2]), 0.0])
             for cand in candidates:
@@ -210,7 +274,9 @@ class GraspPlanner:
                     continue
                 if not within_reach(base, X_WG.translation()):
                     continue
-                plan = self._try_pick(object_id, cand, base, X_WO, X_WG, approach_W, lift)
+                plan = self._try_pick(
+                    object_id, cand, base, X_WO, X_WG, approach_W, lift, rec.clearance is not None
+                )
                 if plan is not None:
                     return plan
                 if self.ik_budget <= 0:
@@ -219,15 +285,20 @@ class GraspPlanner:
             "no_ik", f"no collision-free grasp of '{object_id}' on '{rec.id}' from any standoff"
         )
 
-    def _try_pick(self, object_id, cand, base, X_WO, X_WG, approach_W, lift) -> PickPlan | None:
+    def _try_pick(
+        self, object_id, cand, base, X_WO, X_WG, approach_W, lift, under_board: bool = False
+    ) -> PickPlan | None:
         w, m = self.world, self.model
         q_open = m.with_gripper(m.with_base(m.ready, base), cand.open_half_gap)
+        level = not cand.is_top and under_board
         with w.without_object(object_id):
-            q_grasp = self._solve(X_WG, q_open, self._seeds([m.ready, m.stow]), w.is_free)
+            q_grasp = self._solve(
+                X_WG, q_open, self._seeds([m.ready, m.stow]), w.is_free, level=level
+            )
         if q_grasp is None:
             return None
         X_pre = self._offset(X_WG, -approach_W * self.config.approach_distance_m)
-        q_pre = self._solve(X_pre, q_open, [q_grasp] + self._seeds([])[:2], w.is_free)
+        q_pre = self._solve(X_pre, q_open, [q_grasp] + self._seeds([])[:2], w.is_free, level)
         if q_pre is None:
             return None
         with w.without_object(object_id):
@@ -236,7 +307,7 @@ class GraspPlanner:
         q_closed = m.with_gripper(q_grasp, cand.closed_half_gap)
         X_lift = self._offset(X_WG, np.array([0.0, 0.0, lift]))
         with w.holding(object_id, cand.X_OG.inverse()):
-            q_lift = self._solve(X_lift, q_closed, [q_closed], w.is_free)
+            q_lift = self._solve(X_lift, q_closed, [q_closed], w.is_free, level)
         if q_lift is None:
             return None
         with w.without_object(object_id):
@@ -279,10 +350,7 @@ class GraspPlanner:
         c, s = math.cos(rec.yaw), math.sin(rec.yaw)
         z = rec.center[2] + kind.size[2] / 2 + self.config.place_drop_m
         out = []
-        grid = [(0.0, 0.0)] + [
-            tuple(self.rng.uniform([-hx, -hy], [hx, hy])) for _ in range(count * 4)
-        ]
-        for u, v in grid:
+        for u, v in self._spot_candidates(rec, hx, hy, margin, count * 4):
             xy = np.array(rec.center[:2]) + np.array([c * u - s * v, s * u + c * v])
             if all(
                 np.linalg.norm(xy - p) > r + radius + self.config.object_clearance_m
@@ -293,10 +361,61 @@ class GraspPlanner:
                 break
         return out
 
-    def plan_place(self, pick: PickPlan, receptacle_id: str) -> PlacePlan:
+    def _spot_candidates(
+        self, rec: Receptacle, hx: float, hy: float, margin: float, count: int
+    ) -> list[tuple[float, float]]:
+        """Surface-frame (u, v) spots within ``place_edge_reach_m`` of an accessible edge.
+
+        For each accessible side (scene_rules.accessible_sides; all four when
+        the receptacle has none) the spots lie in the band between the edge
+        margin and the reach depth: first the band's middle in line with the
+        side's centre, then random spots in the bands (from the planner's rng),
+        then a regular grid over the bands.
+        """
+        half = (rec.extent[0] / 2, rec.extent[1] / 2)
+        lim = (hx, hy)
+        sides = free_sides(self.world.catalog, rec) or None
+        names = [sd.name for sd in sides] if sides else ["+x", "-x", "+y", "-y"]
+        bands = []
+        for name in names:
+            axis = 0 if name[1] == "x" else 1
+            sign = 1.0 if name[0] == "+" else -1.0
+            inner = half[axis] - margin  # nearest the edge the object may be
+            outer = max(-lim[axis], half[axis] - self.config.place_edge_reach_m)
+            lo, hi = min(outer, inner), inner
+            other = 1 - axis
+            bands.append((axis, sign, lo, hi, lim[other]))
+        spots: list[tuple[float, float]] = []
+
+        def spot(axis: int, sign: float, depth: float, along: float) -> tuple[float, float]:
+            uv = [0.0, 0.0]
+            uv[axis] = sign * depth
+            uv[1 - axis] = along
+            return float(uv[0]), float(uv[1])
+
+        for axis, sign, lo, hi, _ in bands:
+            spots.append(spot(axis, sign, 0.5 * (lo + hi), 0.0))
+        for _ in range(count):
+            axis, sign, lo, hi, along_lim = bands[int(self.rng.integers(len(bands)))]
+            spots.append(
+                spot(axis, sign, self.rng.uniform(lo, hi), self.rng.uniform(-along_lim, along_lim))
+            )
+        # A regular grid over the bands last: finds the gaps on a crowded surface.
+        for axis, sign, lo, hi, along_lim in bands:
+            for depth in np.linspace(hi, lo, 5):
+                for along in np.linspace(-along_lim, along_lim, 9):
+                    spots.append(spot(axis, sign, float(depth), float(along)))
+        return spots
+
+    def plan_place(
+        self, pick: PickPlan, receptacle_id: str, carry: np.ndarray | None = None
+    ) -> PlacePlan:
         """Standoff and configurations to set the held object down on ``receptacle_id``.
 
         The planning world must hold the object (``PlanningWorld.attach``).
+        ``carry`` (a Fetch q) is the posture the robot arrives in: standoffs
+        where it (with the object) collides are skipped. Without it the
+        stowed robot alone is checked.
         """
         w = self.world
         rec = w.catalog.receptacle(receptacle_id)
@@ -313,8 +432,12 @@ class GraspPlanner:
         lift = self.lift_height(kind, rec)
         self.ik_budget = self.config.ik_budget
         # Standoffs per spot, best spot-standoff pairs first.
-        for p_WO in spots:
-            standoffs = self._standoffs(rec, p_WO)[: self.config.max_standoffs]
+        if carry is not None:
+            per_spot = [self._standoffs(rec, p, carry)[: self.config.max_standoffs] for p in spots]
+        else:
+            with self.robot_only():
+                per_spot = [self._standoffs(rec, p)[: self.config.max_standoffs] for p in spots]
+        for p_WO, standoffs in zip(spots, per_spot, strict=True):
             for base in standoffs:
                 plan = self._try_place(pick, rec, cand, base, p_WO, lift)
                 if plan is not None:
@@ -341,14 +464,15 @@ class GraspPlanner:
             X_WO = RigidTransform(RollPitchYaw(0, 0, yaw), p_WO)
             X_WG = X_WO.multiply(cand.X_OG)
             if not within_reach(base, X_WG.translation()):
-                return None
+                continue
             approach_W = X_WG.rotation().col(0)
             q_closed = m.with_gripper(m.with_base(m.ready, base), cand.closed_half_gap)
-            q_place = self._solve(X_WG, q_closed, self._seeds([m.ready]), w.is_free)
+            level = not cand.is_top and rec.clearance is not None
+            q_place = self._solve(X_WG, q_closed, self._seeds([m.ready]), w.is_free, level)
             if q_place is None:
                 continue
             X_pre = self._offset(X_WG, np.array([0.0, 0.0, lift]))
-            q_pre = self._solve(X_pre, q_closed, [q_place], w.is_free)
+            q_pre = self._solve(X_pre, q_closed, [q_place], w.is_free, level)
             if q_pre is None or not self._edge_free(q_pre, q_place):
                 continue
             # Release: fingers open, then back off along the approach axis.
@@ -357,7 +481,7 @@ class GraspPlanner:
                 if not w.is_free(q_open):
                     continue
                 X_back = self._offset(X_WG, -approach_W * self.config.approach_distance_m)
-                q_back = self._solve(X_back, q_open, [q_open], w.is_free)
+                q_back = self._solve(X_back, q_open, [q_open], w.is_free, level)
                 if q_back is None or not self._edge_free(q_open, q_back):
                     continue
             return PlacePlan(rec.id, base, X_WO, q_pre, q_place, q_back)

@@ -58,12 +58,15 @@ class FetchIK:
         *,
         accept: Callable[[np.ndarray], bool] | None = None,
         nominal: np.ndarray | None = None,
+        level_band: tuple[float, float] | None = None,
     ) -> np.ndarray | None:
         """A Fetch q placing the grasp frame at ``X_WG``, or None.
 
         ``q_fixed`` supplies the base, head and fingers; each seed (a full q)
         is tried in turn and the first solution that ``accept`` takes is
-        returned.
+        returned. ``level_band`` (dz_low, dz_high) keeps the wrist-flex joint
+        within that band of the grasp frame's height: a level wrist reaching
+        in under a shelf board.
         """
         m = self.model
         free = m.arm_torso
@@ -87,6 +90,11 @@ class FetchIK:
                 RigidTransform().rotation(),
                 self.angle_tolerance,
             )
+            if level_band is not None:
+                wrist = self.plant.GetFrameByName("wrist_flex_link")
+                lo = np.array([-np.inf, -np.inf, p[2] + level_band[0]])
+                hi = np.array([np.inf, np.inf, p[2] + level_band[1]])
+                ik.AddPositionConstraint(wrist, np.zeros(3), self.plant.world_frame(), lo, hi)
             prog.AddQuadraticErrorCost(np.eye(len(free)) * 0.1, nominal[free], q[free])
             guess = np.array(q_fixed, float)
             guess[free] = np.clip(seed[free], m.lower[free], m.upper[free])

@@ -5,9 +5,11 @@ collision-checked. ``retime_path`` first fits a cubic spline through the
 polyline densified every ``densify_step`` (so the spline stays within a few
 millimetres of the checked edges), times it with TOPP-RA under joint velocity
 and acceleration limits, and checks a dense resampling (every
-``check_step_s``) with the caller's validity function. If the spline leaves
-the free space, it falls back to rest-to-rest timing of each straight
-segment, which follows the checked polyline exactly. Both results are
+``check_step_s``) with the caller's validity function. It also times the
+polyline rest-to-rest segment by segment (which follows the checked edges
+exactly); the faster of the two that passes the dense check is returned (a
+spline through sharp corners of a long base path can be several times
+slower than stopping at each corner). Both results are
 ``PiecewisePolynomial`` trajectories (cubic Hermite over TOPP-RA's samples).
 """
 
@@ -227,12 +229,16 @@ def retime_path(
         ("segments", lambda: _segments(path, vel, acc)),
     ]
     detail = ""
+    built = []
     for method, build in candidates:
         try:
-            traj = build()
+            built.append((method, build()))
         except Exception as exc:  # TOPP-RA numerical failure: try the next method
             detail += f"{method}: {exc}; "
-            continue
+    # The faster timing first (a spline through sharp corners can be slower
+    # than stopping at each waypoint); the first that passes the check wins.
+    built.sort(key=lambda mt: mt[1].end_time() - mt[1].start_time())
+    for method, traj in built:
         if checked(traj):
             return RetimeResult(
                 traj, traj.end_time() - traj.start_time(), method, time.perf_counter() - started

@@ -67,7 +67,9 @@ class AskPolicy(ABC):
     def decide(self, ctx: AskContext) -> AskDecision:
         """Ask or not at this stage. Must not mutate ``ctx``."""
 
-    def record(self, ctx: AskContext, decision: AskDecision, asked: bool, needed: bool) -> None:
+    def record(  # noqa: B027 - optional hook, a no-op for policies that do not learn
+        self, ctx: AskContext, decision: AskDecision, asked: bool, needed: bool
+    ) -> None:
         """Called after the step is judged: ``needed`` is the offline ask label."""
 
     def end_of_day(self, day: int) -> dict[str, float]:
@@ -77,8 +79,8 @@ class AskPolicy(ABC):
     def state_dict(self) -> dict[str, Any]:
         return {}
 
-    def load_state_dict(self, state: dict[str, Any]) -> None:
-        pass
+    def load_state_dict(self, state: dict[str, Any]) -> None:  # noqa: B027 - optional hook
+        """Restore :meth:`state_dict`; stateless policies have nothing to restore."""
 
 
 class Budget:

@@ -9,6 +9,7 @@ and the same final poses.
 import numpy as np
 import pytest
 
+from pact_drake.catalog import load_scene
 from pact_drake.execution import AssistanceExecutor, build_assistance_station
 from pact_drake.scenario import load_scenario
 from pact_drake.world import Assistance, Goal
@@ -16,13 +17,15 @@ from planners.retime import sample_trajectory
 
 SEED = 20260613
 
-# (scene, object, target): low and high shelf levels, cross-room transports.
+# (scene, object, target): the low (0.35 m), middle and top shelf levels, cross-room
+# transports.
 TABLE = {
     "apartment": [
         ("red_mug", "dining_table"),  # the users' canonical goal
         ("black_stapler", "dining_table"),  # from the bookshelf's middle shelf, cross-room
         ("phone", "coffee_table"),
         ("tumbler", "dresser"),
+        ("red_book", "coffee_table"),  # from the bookshelf's LOW shelf (0.35 m), side grasp
     ],
     "loft": [
         ("red_mug", "sofa"),  # kitchen -> living room
@@ -64,6 +67,17 @@ def kinematic_results():
 
 def test_table_has_ten_goals_in_three_scenes():
     assert sum(len(g) for g in TABLE.values()) >= 10 and len(TABLE) >= 3
+
+
+def test_table_covers_the_low_and_top_shelf_levels():
+    heights = set()
+    for scene, goals in TABLE.items():
+        catalog = load_scene(scene)
+        for object_id, _ in goals:
+            rec = catalog.receptacle(catalog.object(object_id).receptacle)
+            if rec.clearance is not None:
+                heights.add(round(rec.center[2], 2))
+    assert min(heights) <= 0.4 and max(heights) >= 1.1
 
 
 @pytest.mark.parametrize("scene", list(TABLE))

@@ -7,12 +7,12 @@ import pytest
 from pydrake.math import RigidTransform
 
 from pact_drake.catalog import load_object_kinds, load_scene
-from planners.arm import ArmPlanner
-from planners.base import BasePlanner, base_limits
+from planners.arm import ArmPlanner, shortcut
+from planners.base import BasePlanner, base_limits, planar_ratios
 from planners.collision import PlanningWorld
 from planners.config import PlanningConfig
 from planners.fetch_model import load_fetch_model
-from planners.grasp import GraspFailure, GraspPlanner
+from planners.grasp import GraspFailure, GraspPlanner, free_sides
 from planners.ompl_util import PlanningTimeout, plan_path, planner_class
 from planners.retime import limit_ratios, sample_trajectory
 
@@ -121,6 +121,32 @@ def test_grasp_ik_satisfies_its_constraints(world):
         assert world.is_free(pick.q_grasp)
 
 
+def test_place_spots_lie_within_reach_of_an_accessible_edge(world):
+    # The bed (1.3 x 1.4 m) is reachable from its +x and -y sides only.
+    planner = GraspPlanner(world, CFG, np.random.default_rng(0))
+    bed = world.catalog.receptacle("bed")
+    sides = free_sides(world.catalog, bed)
+    assert sorted(sd.name for sd in sides) == ["+x", "-y"]
+    spots = planner.sample_placements(bed, world.kinds["soap_bar"], "soap_bar", 12)
+    assert len(spots) >= 6
+    for p in spots:
+        u, v = p[0] - bed.center[0], p[1] - bed.center[1]
+        depth = min(bed.extent[0] / 2 - u, bed.extent[1] / 2 + v)  # in from +x / -y
+        assert -1e-9 <= depth <= CFG.place_edge_reach_m + 1e-9
+    # Standoffs face an accessible side first.
+    base = planner._standoffs(bed, spots[0])[0]
+    assert base[0] > bed.center[0] + bed.extent[0] / 2 or base[1] < bed.center[1] - 0.7
+
+
+def test_low_shelf_pick_uses_a_side_grasp(world):
+    planner = GraspPlanner(world, CFG, np.random.default_rng(0))
+    pick = planner.plan_pick("red_book")  # on bookshelf_low, surface at 0.35 m
+    assert world.catalog.object("red_book").receptacle == "bookshelf_low"
+    assert not pick.candidate.is_top
+    with world.without_object("red_book"):
+        assert world.is_free(pick.q_grasp)
+
+
 def test_unreachable_and_boxed_in_objects_fail_with_reasons(world):
     planner = GraspPlanner(world, CFG, np.random.default_rng(0))
     with pytest.raises(GraspFailure) as high:
@@ -138,6 +164,10 @@ def test_base_plan_respects_speed_limits_and_avoids_collisions(world):
     vel, acc = base_limits(CFG)
     v, a = limit_ratios(plan.timed.trajectory, vel, acc)
     assert v <= 1.0 + 1e-9 and a <= 1.0 + 1e-9
+    # The planar speed (not only each axis) keeps max_base_speed.
+    v_planar, a_planar = planar_ratios(plan.timed.trajectory, CFG)
+    assert v_planar <= 1.0 + 1e-9 and a_planar <= 1.0 + 1e-9
+    assert plan.timed.duration_s == pytest.approx(plan.timed.trajectory.end_time())
     for xyt in sample_trajectory(plan.timed.trajectory, 0.05):
         assert world.is_free(M.with_base(q0, xyt))
     np.testing.assert_allclose(plan.path[-1][:2], goal[:2])
@@ -158,3 +188,18 @@ def test_arm_plan_within_joint_limits(world):
 def test_threaded_planner_is_refused_not_deadlocked():
     with pytest.raises(ValueError, match="second thread"):
         planner_class("PRM")
+
+
+def test_shortcut_drops_needless_waypoints_but_keeps_clear_of_obstacles():
+    # A wall at x = 0.5 for y < 0.8: the path must pass above it.
+    def valid(q):
+        return not (abs(q[0] - 0.5) < 0.05 and q[1] < 0.8)
+
+    path = np.array([[0.0, 0.0], [0.0, 0.5], [0.0, 0.9], [0.5, 0.9], [1.0, 0.9], [1.0, 0.0]])
+    short = shortcut(path, valid, 0.01)
+    assert len(short) < len(path)
+    np.testing.assert_array_equal(short[0], path[0])
+    np.testing.assert_array_equal(short[-1], path[-1])
+    for a, b in zip(short[:-1], short[1:], strict=True):
+        for t in np.linspace(0.0, 1.0, 200):
+            assert valid(a + (b - a) * t)

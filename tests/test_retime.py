@@ -74,3 +74,19 @@ def test_colliding_path_raises():
             check_step_s=0.01,
             name="blocked",
         )
+
+
+def test_sharp_cornered_base_path_gets_the_faster_timing():
+    # A long path with right-angle corners: the spline through its densified
+    # polyline crawls around the corners; stopping at each corner is faster.
+    path = np.array([[0.0, 0.0, 0.0], [3.0, 0.0, 0.0], [3.0, 3.0, 1.57], [6.0, 3.0, 0.0]])
+    vel = np.array([0.6, 0.6, 1.0])
+    result = retime_path(
+        path, vel_limits=vel, acc_limits=1.5 * vel, is_valid=None, check_step_s=0.05, name="b"
+    )
+    # Rest-to-rest over the three legs: each at most twice its cruise time plus a full
+    # acceleration phase, so well under 30 s for these 9 m.
+    assert result.method == "segments"
+    assert result.duration_s < 30.0
+    v_ratio, a_ratio = limit_ratios(result.trajectory, vel, 1.5 * vel)
+    assert v_ratio <= 1.0 + 1e-9 and a_ratio <= 1.0 + 1e-9
