@@ -117,10 +117,12 @@ def record_scene_html(scenario, seconds: float) -> str:
     standalone HTML of the recording."""
     from pydrake.geometry import Meshcat
 
+    from pact_drake.recording import frame_camera
     from pact_drake.station import build_station
 
     meshcat = Meshcat()
     station = build_station(scenario, meshcat=meshcat)
+    frame_camera(meshcat, station.catalog)  # an overview of the floor plan
     meshcat.StartRecording(set_visualizations_while_recording=False)
     station.publish()
     station.advance(seconds)
