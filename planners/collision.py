@@ -26,12 +26,9 @@ import numpy as np
 from pydrake.geometry import (
     Box,
     CollisionFilterDeclaration,
-    Cylinder,
     GeometrySet,
     HalfSpace,
     Role,
-    Shape,
-    Sphere,
 )
 from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.multibody.plant import CoulombFriction, MultibodyPlant
@@ -44,6 +41,7 @@ from pydrake.multibody.tree import (
 from pydrake.planning import RobotDiagramBuilder, SceneGraphCollisionChecker
 
 from models import model_path
+from pact_drake.scene_builder import object_shape
 from pact_drake.world import ObjectKind, SceneCatalog
 from planners.config import PlanningConfig
 
@@ -63,18 +61,6 @@ PARKED = -1000.0  # proxy joint value that parks a held-object proxy out of the 
 
 # scene builder signature: add_scene(plant, catalog, kinds) -> handles
 SceneFn = Callable[[MultibodyPlant, SceneCatalog, dict[str, ObjectKind]], object]
-
-
-def object_shape(kind: ObjectKind) -> Shape:
-    """The Drake collision shape of an object kind (centre at the object frame)."""
-    sx, sy, sz = kind.size
-    if kind.shape == "box":
-        return Box(sx, sy, sz)
-    if kind.shape == "cylinder":
-        return Cylinder(sx / 2, sz)
-    if kind.shape == "sphere":
-        return Sphere(sx / 2)
-    raise ValueError(f"object kind '{kind.kind}' has unknown shape '{kind.shape}'")
 
 
 @dataclass

@@ -2,8 +2,9 @@
 
 Each policy decides at the 24 points of one synthetic day (12 hours x intent
 and task stage) through the OpenAI client against a llama.cpp server running
-SmolLM2-135M. ``PACT_LLM_TEST_DECISIONS`` shortens the day for local work;
-the multi-step policies run ``PACT_LLM_TEST_MULTI_DECISIONS`` (default 8) points.
+SmolLM2-135M. Once the day's budget is spent a policy answers NoAsk without
+calling the model. ``PACT_LLM_TEST_DECISIONS`` and
+``PACT_LLM_TEST_MULTI_DECISIONS`` shorten the day for local work.
 """
 
 from __future__ import annotations
@@ -30,7 +31,7 @@ from reasoning.prompting.prompts import system_message
 N_DECISIONS = int(os.environ.get("PACT_LLM_TEST_DECISIONS", "24"))
 # Multi-step policies (5-19 calls a decision) run the first 4 hours of the day by default
 # to keep the LLM tests near 8 minutes on 2 cores; set 24 for the whole day.
-N_MULTI_DECISIONS = int(os.environ.get("PACT_LLM_TEST_MULTI_DECISIONS", "8"))
+N_MULTI_DECISIONS = int(os.environ.get("PACT_LLM_TEST_MULTI_DECISIONS", "24"))
 # Small answers keep a day of 19-call UoT decisions within a few minutes on 2 cores.
 TEST_CONFIG = PromptingConfig(decision_max_tokens=16, step_max_tokens=24, score_max_tokens=3)
 
@@ -148,6 +149,10 @@ def _check_day(name: str, results, n: int = N_DECISIONS) -> None:
         info = decision.info
         assert isinstance(decision.ask, bool)
         assert info["method"] == name and info["stage"] == ctx.stage
+        if ctx.budget_left == 0:  # b_t = 0: NoAsk without calling the model
+            assert info["skipped"] == "no_budget" and info["calls"] == 0 and not decision.ask
+            continue
+        assert "skipped" not in info
         assert info["calls"] in _expected_calls(name, info), info
         assert info["calls"] <= PROMPTING_POLICIES[name].max_calls
         assert info["prompt_tokens"] > 50 * info["calls"]

@@ -121,6 +121,13 @@ class PromptingPolicy(AskPolicy):
         if self.stage != "any" and ctx.stage != self.stage:
             raise ValueError(f"{self.name} policy built for stage {self.stage!r} got {ctx.stage!r}")
         self.counter.reset()
+        if ctx.budget_left <= 0:
+            # b_t = 0 forces NoAsk whatever the model says (Algorithm 1), so the
+            # model is not called: no question could follow its answer.
+            info = {"method": self.name, "stage": ctx.stage, **self.counter.stats.as_info(),
+                    "wall_s": 0.0, "parse_failures": 0, "raw": [], "fallback": None,
+                    "trace": [], "skipped": "no_budget"}
+            return AskDecision(ask=False, probability=None, info=info)
         self._decision = {
             "ctx": ctx,
             "index": 0,
