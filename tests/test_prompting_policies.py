@@ -192,6 +192,7 @@ def test_single_step_policy_day(name, llm_server, tmp_path):  # noqa: F811
 def test_multi_step_policy_day(name, llm_server):  # noqa: F811
     results, _ = _run_policy_day(name, llm_server.base_url, n=N_MULTI_DECISIONS)
     _check_day(name, results, N_MULTI_DECISIONS)
+    results = [r for r in results if "skipped" not in r[1].info]  # the model was called
     if name == "ASK-ToT":
         for _, d, _ in results:
             assert len(d.info["branch_scores"]) == TEST_CONFIG.depth
