@@ -233,35 +233,29 @@ def _per_setting_figures(runs, t, s, k, methods, style, out, files):
     sel = [r for r in runs if (r.collaboration, r.setting) == (t, s)]
     present = [m for m in methods if any(r.method == m for r in sel)]
 
-    fig, axes = plt.subplots(1, 3, figsize=(13, 3.3), squeeze=False)
-    for ax, key, title in zip(axes[0], ("ma_intent", "ma_task", "ma_overall"),
-                              ("Intent ASK (13-step MA)", "Task ASK (13-step MA)",
-                               "Overall ASK (13-step MA)"), strict=True):
-        for m in present:
-            y = _series_mean([r for r in sel if r.method == m], key)
-            ax.plot(np.arange(1, y.size + 1), y, label=m, **{**style[m], "marker": None})
-        ax.set_title(title, fontsize=9)
-        ax.set_xlabel("interaction step")
-        ax.set_ylim(-0.02, 1.02)
-        ax.grid(alpha=0.3)
-    fig.suptitle(f"ASK usage, type {t}, setting {k}: {SETTINGS[s].label}", fontsize=10)
-    _legend(fig, axes)
-    _save(fig, out / f"ask_usage_c{t}_s{k}.png", files)
+    def step_series(panels, width: float, suptitle: str, path: Path) -> None:
+        """One panel per (series key, title): each method's mean series over steps."""
+        fig, axes = plt.subplots(1, len(panels), figsize=(width, 3.3), squeeze=False)
+        for ax, (key, title) in zip(axes[0], panels, strict=True):
+            for m in present:
+                y = _series_mean([r for r in sel if r.method == m], key)
+                ax.plot(np.arange(1, y.size + 1), y, label=m, **{**style[m], "marker": None})
+            ax.set_title(title, fontsize=9)
+            ax.set_xlabel("interaction step")
+            ax.set_ylim(-0.02, 1.02)
+            ax.grid(alpha=0.3)
+        fig.suptitle(suptitle, fontsize=10)
+        _legend(fig, axes)
+        _save(fig, path, files)
 
-    fig, axes = plt.subplots(1, 2, figsize=(9, 3.3), squeeze=False)
-    for ax, key, title in zip(axes[0], ("cum_intent", "cum_task"),
-                              ("Cumulative intent ASK rate", "Cumulative task ASK rate"),
-                              strict=True):
-        for m in present:
-            y = _series_mean([r for r in sel if r.method == m], key)
-            ax.plot(np.arange(1, y.size + 1), y, label=m, **{**style[m], "marker": None})
-        ax.set_title(title, fontsize=9)
-        ax.set_xlabel("interaction step")
-        ax.set_ylim(-0.02, 1.02)
-        ax.grid(alpha=0.3)
-    fig.suptitle(f"ASK policy quality, type {t}, setting {k}", fontsize=10)
-    _legend(fig, axes)
-    _save(fig, out / f"ask_policy_quality_c{t}_s{k}.png", files)
+    step_series((("ma_intent", "Intent ASK (13-step MA)"), ("ma_task", "Task ASK (13-step MA)"),
+                 ("ma_overall", "Overall ASK (13-step MA)")), 13,
+                f"ASK usage, type {t}, setting {k}: {SETTINGS[s].label}",
+                out / f"ask_usage_c{t}_s{k}.png")
+    step_series((("cum_intent", "Cumulative intent ASK rate"),
+                 ("cum_task", "Cumulative task ASK rate")), 9,
+                f"ASK policy quality, type {t}, setting {k}",
+                out / f"ask_policy_quality_c{t}_s{k}.png")
 
     fig, axes = plt.subplots(1, 4, figsize=(16, 3.3), squeeze=False)
     for ax, key, title in zip(axes[0], GAIN_KEYS, GAIN_TITLES, strict=True):
