@@ -29,15 +29,7 @@ from reasoning.policies.rewards import ask_reward, optimal_ask_threshold, reward
 COSTS = SimpleNamespace(c_ask=0.3, c_err=1.0)
 
 
-@pytest.fixture(autouse=True)
-def _one_torch_thread():
-    """Tiny networks: one thread is fastest and avoids contention on shared CPUs."""
-    import torch
-
-    n = torch.get_num_threads()
-    torch.set_num_threads(1)
-    yield
-    torch.set_num_threads(n)
+pytestmark = pytest.mark.usefixtures("one_torch_thread")
 
 
 def _with_scores(ctx: AskContext, scores: list[float]) -> AskContext:
