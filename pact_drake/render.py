@@ -27,7 +27,10 @@ class RenderConfig:
 
     Attributes:
         width, height: window size in pixels.
-        virtual_time_budget_ms: virtual time Chromium lets the page run before the shot.
+        virtual_time_budget_ms: virtual time Chromium lets the page run before the shot
+            (enough for three.js to load and draw; Chromium 156 with SwiftShader renders
+            every virtual frame of an animated recording, so a long budget such as 15 s
+            takes minutes of wall time).
         timeout_s: wall-clock limit for the Chromium process.
         use_gl: WebGL backend flag (``swiftshader`` software rendering by default, so
             Meshcat's WebGL canvas draws without a GPU); empty to leave Chromium's default.
@@ -35,8 +38,8 @@ class RenderConfig:
 
     width: int = 1024
     height: int = 768
-    virtual_time_budget_ms: int = 15000
-    timeout_s: float = 120.0
+    virtual_time_budget_ms: int = 3000
+    timeout_s: float = 180.0
     use_gl: str = "swiftshader"
 
 

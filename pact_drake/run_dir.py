@@ -207,8 +207,12 @@ class RunDir:
             shutil.rmtree(old)
 
     def latest_checkpoint(self) -> Path | None:
-        """The newest whole checkpoint directory, or None."""
-        for name in (CHECKPOINT, CHECKPOINT + ".tmp", CHECKPOINT + ".old"):
+        """The newest whole checkpoint directory, or None.
+
+        A whole ``checkpoint.tmp`` is newer than ``checkpoint`` (the run was killed
+        between marking it whole and swapping it in); ``checkpoint.old`` is the oldest.
+        """
+        for name in (CHECKPOINT + ".tmp", CHECKPOINT, CHECKPOINT + ".old"):
             p = self.path / name
             if (p / COMPLETE).exists() and (p / STATE).exists():
                 return p

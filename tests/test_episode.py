@@ -139,6 +139,18 @@ def test_interrupt_and_resume_gives_identical_records(tmp_path):
     assert _records(tmp_path / "cut") == _records(tmp_path / "clean")
 
 
+def _checkpointed_records(run: Path) -> int:
+    """The record count of the run's newest whole checkpoint (0 if none yet)."""
+    from pact_drake.run_dir import RunDir
+
+    rd = RunDir(run)
+    try:
+        ckpt = rd.latest_checkpoint()
+        return 0 if ckpt is None else int(rd.read_checkpoint_state(ckpt)["records"])
+    except (OSError, ValueError, KeyError):  # caught mid-swap: look again
+        return 0
+
+
 @pytest.mark.slow
 def test_killed_subprocess_resumes_identically(tmp_path):
     """SIGKILL a real run after a few steps, resume it, compare with a clean run."""
@@ -156,16 +168,18 @@ def test_killed_subprocess_resumes_identically(tmp_path):
     records = tmp_path / "cut" / "records.jsonl"
     deadline = time.time() + 240
     while time.time() < deadline and proc.poll() is None:
-        if records.exists() and len(records.read_text().splitlines()) >= 3:
+        if _checkpointed_records(tmp_path / "cut") >= 3:
             break
         time.sleep(0.05)
     assert proc.poll() is None, "the run finished before it could be killed"
     os.kill(proc.pid, signal.SIGKILL)
     proc.wait()
-    done = len(records.read_text().splitlines())
-    assert 3 <= done < 6
+    checkpointed = _checkpointed_records(tmp_path / "cut")
+    assert 3 <= checkpointed < 6
+    # records.jsonl may hold one line past the checkpoint (killed between the two).
+    assert len(records.read_text().splitlines()) in (checkpointed, checkpointed + 1)
     result = run_episode(_scenario(**sc_args), tmp_path / "cut", progress=False, resume=True)
-    assert result.resumed_from >= 3
+    assert result.resumed_from == checkpointed
     assert _records(tmp_path / "cut") == _records(tmp_path / "clean")
 
 
