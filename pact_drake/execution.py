@@ -286,9 +286,9 @@ class AssistanceExecutor:
         def add_base(plan, q_from: np.ndarray, name: str) -> np.ndarray:
             timings["base_plan_s"] += plan.plan_time_s - plan.timed.compute_time_s
             timings["retime_s"] += plan.timed.compute_time_s
-            segments.append(Segment(name, expand(plan.timed.trajectory, m.base, q_from)))
+            segments.append(Segment(name, expand(plan.timed.trajectory, plan.indices, q_from)))
             q_to = np.array(q_from, float)
-            q_to[m.base] = plan.path[-1]
+            q_to[plan.indices] = plan.path[-1]
             return q_to
 
         def add_gripper(q_from: np.ndarray, half_gap: float, name: str, event=None) -> np.ndarray:
@@ -312,7 +312,9 @@ class AssistanceExecutor:
             timings["pick_search_s"] = time.perf_counter() - t0
             cand = pick.candidate
             # 1. navigate to the pick standoff, arm stowed.
-            q = add_base(base.plan(q, pick.base, f"{key}/navigate"), q, "navigate")
+            # The torso rises on the way to the height it needs at the receptacle.
+            torso_to = max(float(pick.q_pregrasp[m.torso[0]]), UNTUCK_TORSO)
+            q = add_base(base.plan(q, pick.base, f"{key}/navigate", torso_to), q, "navigate")
             # 2. open, pre-grasp, approach, close (grasp).
             q = add_gripper(q, cand.open_half_gap, "open gripper")
             q = add_arm(arm.plan(q, [pick.q_pregrasp], f"{key}/pre-grasp"), q, "pre-grasp")
@@ -334,7 +336,8 @@ class AssistanceExecutor:
             timings["ik_s"] += grasp.ik.solve_time_s - ik0
             timings["place_search_s"] = time.perf_counter() - t0
             q = add_arm(arm.plan(q, [q_carry], f"{key}/carry"), q, "carry")
-            q = add_base(base.plan(q, place.base, f"{key}/transport"), q, "transport")
+            torso_to = float(place.q_preplace[m.torso[0]])
+            q = add_base(base.plan(q, place.base, f"{key}/transport", torso_to), q, "transport")
             q = add_arm(arm.plan(q, [place.q_preplace], f"{key}/pre-place"), q, "pre-place")
             q = add_arm(arm.straight(q, place.q_place, f"{key}/lower"), q, "lower")
             # 5. release, retreat, stow.

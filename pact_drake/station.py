@@ -169,6 +169,8 @@ class Station:
         self._person_filter = None
         self._object_filters: dict = {}
         self._sleep_filter = None
+        self._all_proximity: GeometrySet | None = None  # built on first use
+        self._body_geometries: dict = {}
         # Objects start resting exactly on their receptacles: asleep from the start.
         self._awake_since: dict[str, float] = {
             oid: -np.inf for oid in handles.scene.object_bodies
@@ -439,11 +441,17 @@ class Station:
             manager.RemoveDeclaration(self._sleep_filter)
             self._sleep_filter = None
         if asleep:
-            mine = [g for index in asleep
-                    for g in self.plant.GetCollisionGeometriesForBody(self.plant.get_body(index))]
-            inspector = self.scene_graph.model_inspector()
+            if self._all_proximity is None:
+                inspector = self.scene_graph.model_inspector()
+                self._all_proximity = GeometrySet(list(inspector.GetAllGeometryIds(Role.kProximity)))
+            mine = []
+            for index in asleep:
+                if index not in self._body_geometries:
+                    body = self.plant.get_body(index)
+                    self._body_geometries[index] = self.plant.GetCollisionGeometriesForBody(body)
+                mine.extend(self._body_geometries[index])
             declaration = CollisionFilterDeclaration().ExcludeBetween(
-                GeometrySet(mine), GeometrySet(list(inspector.GetAllGeometryIds(Role.kProximity)))
+                GeometrySet(mine), self._all_proximity
             )
             self._sleep_filter = manager.ApplyTransient(declaration)
 

@@ -69,15 +69,8 @@ class ArmPlanner:
         self.lower, self.upper, self.vel = joint_limits(world, self.model.arm_torso)
 
     def validity(self, q_fetch: np.ndarray):
-        posture = np.array(q_fetch, float)
-        idx = self.model.arm_torso
-
-        def valid(x: np.ndarray) -> bool:
-            q = posture.copy()
-            q[idx] = x
-            return self.world.is_free(q)
-
-        return valid
+        """Validity of torso + arm values, the rest of the Fetch held at ``q_fetch``."""
+        return self.world.validity(q_fetch, self.model.arm_torso)
 
     def untuck_chain(self, q_stow: np.ndarray) -> np.ndarray:
         """Waypoints (torso + arm) out of Fetch's tuck: torso up, then the shoulder

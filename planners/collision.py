@@ -394,6 +394,41 @@ class PlanningWorld:
         self.num_checks += 1
         return ok
 
+    def are_free(self, Q_fetch: np.ndarray) -> np.ndarray:
+        """``is_free`` for each row of ``Q_fetch``, checked in parallel (Drake's own threads)."""
+        Q_fetch = np.atleast_2d(np.asarray(Q_fetch, float))
+        if len(Q_fetch) == 0:
+            return np.zeros(0, bool)
+        started = time.perf_counter()
+        full = np.tile(self.q_full, (len(Q_fetch), 1))
+        full[:, self.fetch_slice] = Q_fetch
+        ok = self.checker.CheckConfigsCollisionFree(list(full), parallelize=True)
+        self.check_time_s += time.perf_counter() - started
+        self.num_checks += len(Q_fetch)
+        return np.asarray(ok, bool)
+
+    def validity(self, posture: np.ndarray, indices: np.ndarray) -> Callable[[np.ndarray], bool]:
+        """A validity function of the ``indices`` joints, the rest held at ``posture``.
+
+        It has a ``batch`` attribute: the same check for the rows of an array, in
+        parallel (see :func:`all_valid`).
+        """
+        posture = np.array(posture, float)
+        indices = np.asarray(indices)
+
+        def valid(x: np.ndarray) -> bool:
+            q = posture.copy()
+            q[indices] = x
+            return self.is_free(q)
+
+        def batch(X: np.ndarray) -> np.ndarray:
+            Q = np.tile(posture, (len(X), 1))
+            Q[:, indices] = X
+            return self.are_free(Q)
+
+        valid.batch = batch  # type: ignore[attr-defined]
+        return valid
+
     def colliding_pairs(self, q_fetch: np.ndarray, margin: float = 0.0) -> list[tuple[str, str]]:
         """Names of body pairs closer than ``margin`` (for error messages and tests)."""
         self.plant.SetPositions(self._plant_context, self.full_q(q_fetch))

@@ -17,10 +17,14 @@ class PlanningConfig:
         padding_m: collision padding around the robot's geometry.
         edge_step_rad: joint-space resolution of edge collision checks.
         base_edge_step_m: resolution of base edge checks (m, and rad of yaw).
+        base_corner_cuts_m: corner roundings tried when timing a base path (the
+            base keeps moving through a rounded corner; each must pass the dense check).
         ik_attempts: random restarts per grasp/place IK problem.
         ik_budget: most IK solves per pick or place before giving up (no_ik).
-        max_base_speed: base linear speed limit (m/s); Fetch tops out at 1.0.
-        max_base_yaw_rate: base angular speed limit (rad/s).
+        max_base_speed: base linear speed limit (m/s); Fetch's published top speed is 1.0.
+        max_base_accel: base linear acceleration limit (m/s^2).
+        max_base_yaw_rate: base angular speed limit (rad/s); the yaw acceleration
+            limit is ``accel_scale`` times it.
         accel_scale: joint acceleration limit as a multiple of the velocity limit.
         check_step_s: time resolution of the dense collision check after retiming.
         standoff_distances: base centre distances out from a receptacle's edge (m).
@@ -46,9 +50,11 @@ class PlanningConfig:
     padding_m: float = 0.01
     edge_step_rad: float = 0.05
     base_edge_step_m: float = 0.05
+    base_corner_cuts_m: tuple[float, ...] = (0.4, 0.15)
     ik_attempts: int = 8
     ik_budget: int = 160
-    max_base_speed: float = 0.6
+    max_base_speed: float = 1.0
+    max_base_accel: float = 1.0
     max_base_yaw_rate: float = 1.0
     accel_scale: float = 1.5
     check_step_s: float = 0.02

@@ -201,11 +201,26 @@ def _solve_once(
     return out
 
 
+BATCH = 64  # configurations per parallel batch in all_valid
+
+
+def all_valid(samples: np.ndarray, is_valid: Callable[[np.ndarray], bool]) -> bool:
+    """True if every row of ``samples`` is valid.
+
+    A validity function with a ``batch`` attribute (PlanningWorld.validity) checks
+    them in parallel batches, stopping at the first batch with an invalid row.
+    """
+    batch = getattr(is_valid, "batch", None)
+    if batch is None:
+        return all(is_valid(q) for q in samples)
+    return all(bool(np.all(batch(samples[k : k + BATCH]))) for k in range(0, len(samples), BATCH))
+
+
 def _edge_valid(
     a: np.ndarray, b: np.ndarray, is_valid: Callable[[np.ndarray], bool], step: float
 ) -> bool:
     n = max(1, int(np.ceil(np.max(np.abs(b - a)) / step)))
-    return all(is_valid(a + (b - a) * (k / n)) for k in range(1, n + 1))
+    return all_valid(a + np.outer(np.arange(1, n + 1) / n, b - a), is_valid)
 
 
 def path_valid(path: np.ndarray, is_valid: Callable[[np.ndarray], bool], step: float) -> bool:

@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import logging
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -25,6 +25,8 @@ import toppra
 import toppra.algorithm as talgo
 import toppra.constraint as tconstraint
 from pydrake.trajectories import PiecewisePolynomial
+
+from planners.ompl_util import all_valid
 
 logging.getLogger("toppra").setLevel(logging.WARNING)
 
@@ -43,7 +45,7 @@ class RetimeResult:
 
     trajectory: PiecewisePolynomial
     duration_s: float
-    method: str  # "spline" or "segments"
+    method: str  # "spline", "segments", "rounded" or "static"
     compute_time_s: float
 
 
@@ -56,6 +58,91 @@ def _densify(path: np.ndarray, step: float) -> np.ndarray:
     return np.array(rows)
 
 
+def round_corners(path: np.ndarray, cut: float, iterations: int = 3) -> np.ndarray:
+    """Chaikin-style corner cutting: each interior vertex is replaced by two points
+    at most ``cut`` (and a quarter of the edge) back along its two edges; repeated,
+    the polyline converges to a smooth curve that leaves each corner by less than
+    ``cut``. The end points stay."""
+    out = np.asarray(path, float)
+    for _ in range(iterations):
+        if len(out) < 3:
+            return out
+        rows = [out[0]]
+        for k in range(1, len(out) - 1):
+            prev, here, nxt = out[k - 1], out[k], out[k + 1]
+            d_in, d_out = here - prev, nxt - here
+            n_in, n_out = float(np.linalg.norm(d_in)), float(np.linalg.norm(d_out))
+            if n_in < 1e-9 or n_out < 1e-9:
+                rows.append(here)
+                continue
+            rows.append(here - d_in / n_in * min(cut, 0.25 * n_in))
+            rows.append(here + d_out / n_out * min(cut, 0.25 * n_out))
+        rows.append(out[-1])
+        out = np.array(rows)
+    return out
+
+
+def round_corners_where_free(
+    path: np.ndarray,
+    cuts: Sequence[float],
+    is_valid: Callable[[np.ndarray], bool] | None,
+    step: float,
+) -> list[np.ndarray]:
+    """Round each corner of ``path`` by the largest of ``cuts`` whose rounded corner is
+    collision-free (checked every ``step``); the path is split at a corner with no
+    free rounding (the base stops there). Returns the pieces, in order.
+
+    Each corner's rounding stays within a quarter of its two edges, so the corners
+    are rounded independently and joined by the straight middles of the edges.
+    """
+    pieces = []
+    rows = [path[0]]
+    for k in range(1, len(path) - 1):
+        chosen = None
+        for cut in sorted(cuts, reverse=True):
+            corner = round_corners(path[k - 1 : k + 2], cut)[1:-1]
+            if is_valid is None or _polyline_valid(np.vstack([rows[-1], corner]), is_valid, step):
+                chosen = corner
+                break
+        if chosen is None:
+            rows.append(path[k])
+            pieces.append(_dedupe(np.array(rows)))
+            rows = [path[k]]
+        else:
+            rows.extend(chosen)
+    rows.append(path[-1])
+    pieces.append(_dedupe(np.array(rows)))
+    return pieces
+
+
+def _resample(path: np.ndarray, spacing: float) -> np.ndarray:
+    """Points evenly spaced (about ``spacing`` apart) along the polyline, ends kept.
+
+    A cubic spline through many closely spaced points of a polyline curves sharply
+    at every small kink, which TOPP-RA must slow down for; a few even points give
+    a smooth curve close to the polyline (the dense check has the last word).
+    """
+    lengths = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(path, axis=0), axis=1))])
+    n = max(2, int(np.ceil(lengths[-1] / spacing)) + 1)
+    s = np.linspace(0.0, lengths[-1], n)
+    return np.column_stack([np.interp(s, lengths, path[:, i]) for i in range(path.shape[1])])
+
+
+def _concatenate(parts: Sequence[PiecewisePolynomial]) -> PiecewisePolynomial:
+    """Rest-to-rest trajectories one after another in time."""
+    out = parts[0]
+    for part in parts[1:]:
+        part = PiecewisePolynomial(part)
+        part.shiftRight(out.end_time() - part.start_time())
+        out = PiecewisePolynomial(out)
+        out.ConcatenateInTime(part)
+    return out
+
+
+def _polyline_valid(path: np.ndarray, is_valid: Callable[[np.ndarray], bool], step: float) -> bool:
+    return all_valid(_densify(path, step)[1:], is_valid)
+
+
 def _dedupe(path: np.ndarray, tol: float = 1e-9) -> np.ndarray:
     keep = [path[0]]
     for q in path[1:]:
@@ -65,16 +152,42 @@ def _dedupe(path: np.ndarray, tol: float = 1e-9) -> np.ndarray:
 
 
 def _toppra(
-    waypoints: np.ndarray, vel: np.ndarray, acc: np.ndarray, grid_points: int
+    waypoints: np.ndarray,
+    vel: np.ndarray,
+    acc: np.ndarray,
+    grid_points: int,
+    planar: tuple[int, int] | None = None,
 ) -> PiecewisePolynomial:
-    """Time a spline through ``waypoints`` with TOPP-RA (rest to rest)."""
+    """Time a spline through ``waypoints`` with TOPP-RA (rest to rest).
+
+    ``planar`` (two indices): their joint speed is limited as a 2-D vector norm
+    (``vel[planar[0]]``), through a path-dependent per-axis limit along the
+    spline's direction; their accelerations each get ``acc / sqrt(2)`` so that
+    the 2-D norm keeps ``acc``.
+    """
     # Chord-length knots keep the spline's speed even along the path.
     lengths = np.linalg.norm(np.diff(waypoints, axis=0), axis=1)
     s = np.concatenate([[0.0], np.cumsum(lengths)]) / max(lengths.sum(), 1e-12)
     s[-1] = 1.0
     path = toppra.SplineInterpolator(s, waypoints, bc_type="clamped")
+    acc = np.array(acc, float)
+    if planar is None:
+        vel_constraint = tconstraint.JointVelocityConstraint(np.column_stack([-vel, vel]))
+    else:
+        ij = list(planar)
+        acc[ij] /= np.sqrt(2.0)
+
+        def vlim(s_value: float) -> np.ndarray:
+            d = np.asarray(path(s_value, 1), float)
+            lim = np.array(vel, float)
+            norm = float(np.hypot(d[ij[0]], d[ij[1]]))
+            if norm > 1e-9:
+                lim[ij] = vel[ij[0]] * np.abs(d[ij]) / norm + 1e-6
+            return np.column_stack([-lim, lim])
+
+        vel_constraint = tconstraint.JointVelocityConstraintVarying(vlim)
     constraints = [
-        tconstraint.JointVelocityConstraint(np.column_stack([-vel, vel])),
+        vel_constraint,
         tconstraint.JointAccelerationConstraint(np.column_stack([-acc, acc])),
     ]
     gridpoints = np.linspace(0.0, 1.0, max(grid_points, len(waypoints) * 2))
@@ -95,10 +208,21 @@ def _clamped_cubic(t: np.ndarray, q: np.ndarray) -> PiecewisePolynomial:
     return PiecewisePolynomial.CubicWithContinuousSecondDerivatives(t, q.T, zero, zero)
 
 
+def _magnitudes(x: np.ndarray, planar: tuple[int, int] | None) -> np.ndarray:
+    """|x| per joint; the two ``planar`` joints both get their 2-D vector norm."""
+    out = np.abs(x)
+    if planar is not None:
+        out[list(planar)] = np.hypot(x[planar[0]], x[planar[1]])
+    return out
+
+
 def limit_ratios(
-    traj: PiecewisePolynomial, vel: np.ndarray, acc: np.ndarray
+    traj: PiecewisePolynomial,
+    vel: np.ndarray,
+    acc: np.ndarray,
+    planar: tuple[int, int] | None = None,
 ) -> tuple[float, float]:
-    """Largest |qdot|/vel and |qddot|/acc over the trajectory.
+    """Largest |qdot|/vel and |qddot|/acc over the trajectory (``planar``: as a 2-D norm).
 
     Acceleration of a cubic piece is linear (extremes at the knots); velocity
     is quadratic, so each piece is sampled at five points.
@@ -109,16 +233,20 @@ def limit_ratios(
     )
     v_ratio = a_ratio = 0.0
     for t in ts:
-        v_ratio = max(v_ratio, float(np.max(np.abs(traj.EvalDerivative(t, 1).ravel()) / vel)))
+        v = _magnitudes(traj.EvalDerivative(t, 1).ravel(), planar)
+        v_ratio = max(v_ratio, float(np.max(v / vel)))
     for k in range(traj.get_number_of_segments()):
         for t in (breaks[k] + 1e-9, breaks[k + 1] - 1e-9):
-            a = np.abs(traj.EvalDerivative(t, 2).ravel())
+            a = _magnitudes(traj.EvalDerivative(t, 2).ravel(), planar)
             a_ratio = max(a_ratio, float(np.max(a / acc)))
     return v_ratio, a_ratio
 
 
 def _within_limits(
-    traj: PiecewisePolynomial, vel: np.ndarray, acc: np.ndarray
+    traj: PiecewisePolynomial,
+    vel: np.ndarray,
+    acc: np.ndarray,
+    planar: tuple[int, int] | None = None,
 ) -> PiecewisePolynomial:
     """Slow ``traj`` uniformly in time until it is inside the limits.
 
@@ -126,7 +254,7 @@ def _within_limits(
     can exceed them by a few percent. Stretching time by k divides velocity by
     k and acceleration by k^2.
     """
-    v_ratio, a_ratio = limit_ratios(traj, vel, acc)
+    v_ratio, a_ratio = limit_ratios(traj, vel, acc, planar)
     k = max(1.0, v_ratio / 0.995, np.sqrt(a_ratio / 0.995))
     if k == 1.0:
         return traj
@@ -135,16 +263,18 @@ def _within_limits(
     return _clamped_cubic(breaks * k, q)
 
 
-def _segments(path: np.ndarray, vel: np.ndarray, acc: np.ndarray) -> PiecewisePolynomial:
+def _segments(
+    path: np.ndarray, vel: np.ndarray, acc: np.ndarray, planar: tuple[int, int] | None = None
+) -> PiecewisePolynomial:
     """Rest-to-rest trapezoidal timing of each straight segment (exact polyline).
 
     Knots sit at the phase switches, so each cubic Hermite piece reproduces the
-    quadratic (or linear) phase exactly.
+    quadratic (or linear) phase exactly. ``planar`` joints are limited as a 2-D norm.
     """
     times, qs, qds = [0.0], [path[0]], [np.zeros(path.shape[1])]
     for a, b in zip(path[:-1], path[1:], strict=True):
         d = b - a
-        ratio = np.abs(d)
+        ratio = _magnitudes(d, planar)
         mask = ratio > 1e-12
         if not mask.any():
             continue
@@ -194,10 +324,21 @@ def retime_path(
     lower: np.ndarray | None = None,
     upper: np.ndarray | None = None,
     bound_tolerance: float = 1e-5,
+    planar: tuple[int, int] | None = None,
+    corner_cuts: tuple[float, ...] = (),
+    corner_check_step: float = 0.025,
+    rounded_spacing: float = 0.3,
 ) -> RetimeResult:
     """Time ``path`` (n, dim) with TOPP-RA; the result is checked collision-free.
 
-    ``vel_limits``/``acc_limits`` are per-dimension magnitudes; ``lower``/``upper``
+    ``vel_limits``/``acc_limits`` are per-dimension magnitudes; ``planar`` names two
+    dimensions (a base's x and y) whose speed and acceleration are limited as a 2-D
+    vector norm (their limits must be equal). ``corner_cuts``: also try a spline
+    through the path with each corner rounded by the largest of these distances
+    that is collision-free there (``round_corners_where_free``, checked every
+    ``corner_check_step``; the spline passes through points ``rounded_spacing``
+    apart along it); it keeps its speed through corners where the exact
+    polyline stops, and must pass the same dense check. ``lower``/``upper``
     (optional) are position bounds the samples must respect. Raises
     RetimeError if neither the spline nor the segment-wise timing is valid.
     """
@@ -205,6 +346,8 @@ def retime_path(
     path = _dedupe(np.atleast_2d(np.asarray(path, float)))
     vel = np.asarray(vel_limits, float)
     acc = np.asarray(acc_limits, float)
+    if planar is not None and (vel[planar[0]] != vel[planar[1]] or acc[planar[0]] != acc[planar[1]]):
+        raise ValueError(f"planar joints {planar} need equal limits, got {vel} / {acc}")
     if len(path) == 1:
         traj = PiecewisePolynomial.ZeroOrderHold([0.0, 1e-3], np.column_stack([path[0], path[0]]))
         return RetimeResult(traj, 1e-3, "static", time.perf_counter() - started)
@@ -217,17 +360,34 @@ def retime_path(
             return False
         if is_valid is None:
             return True
-        return all(is_valid(q) for q in samples)
+        return all_valid(samples, is_valid)
 
     candidates: list[tuple[str, Callable[[], PiecewisePolynomial]]] = [
         (
             "spline",
             lambda: _within_limits(
-                _toppra(_densify(path, densify_step), vel, acc, grid_points), vel, acc
+                _toppra(_densify(path, densify_step), vel, acc, grid_points, planar),
+                vel,
+                acc,
+                planar,
             ),
         ),
-        ("segments", lambda: _segments(path, vel, acc)),
+        ("segments", lambda: _segments(path, vel, acc, planar)),
     ]
+    if corner_cuts and len(path) >= 3:
+
+        def build_rounded() -> PiecewisePolynomial:
+            parts = []
+            for piece in round_corners_where_free(path, corner_cuts, is_valid, corner_check_step):
+                if len(piece) == 2:
+                    parts.append(_segments(piece, vel, acc, planar))
+                    continue
+                sparse = _resample(piece, rounded_spacing)
+                spline = _toppra(sparse, vel, acc, 3 * grid_points, planar)
+                parts.append(_within_limits(spline, vel, acc, planar))
+            return _concatenate(parts)
+
+        candidates.append(("rounded", build_rounded))
     detail = ""
     built = []
     for method, build in candidates:

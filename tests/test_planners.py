@@ -8,7 +8,7 @@ from pydrake.math import RigidTransform
 
 from pact_drake.catalog import load_object_kinds, load_scene
 from planners.arm import ArmPlanner, shortcut
-from planners.base import BasePlanner, base_limits, planar_ratios
+from planners.base import BasePlanner, base_limits, planar_ratios, respread_yaw
 from planners.collision import PlanningWorld
 from planners.config import PlanningConfig
 from planners.fetch_model import load_fetch_model
@@ -171,6 +171,35 @@ def test_base_plan_respects_speed_limits_and_avoids_collisions(world):
     for xyt in sample_trajectory(plan.timed.trajectory, 0.05):
         assert world.is_free(M.with_base(q0, xyt))
     np.testing.assert_allclose(plan.path[-1][:2], goal[:2])
+
+
+def test_respread_yaw_turns_steadily_along_the_path():
+    path = np.array([[0.0, 0.0, 0.0], [1.0, 0.0, 2.5], [1.0, 1.0, -2.0], [3.0, 1.0, 1.0]])
+    out = respread_yaw(path)
+    np.testing.assert_array_equal(out[:, :2], path[:, :2])
+    # Planar length 1, 1, 2 of 4: yaw 0, 1/4, 1/2, 1 of the way from 0 to 1.
+    np.testing.assert_allclose(out[:, 2], [0.0, 0.25, 0.5, 1.0])
+    turn = np.array([[0.0, 0.0, 0.0], [0.0, 0.0, 1.0]])
+    np.testing.assert_array_equal(respread_yaw(turn), turn)
+
+
+def test_torso_rises_during_the_drive(world):
+    q0 = stowed(world.catalog.robot_start)
+    goal = np.array([7.1, 1.07, -math.pi / 2])
+    plan = BasePlanner(world, CFG, seed=0).plan(q0, goal, "to counter, torso up", torso_to=0.3)
+    torso = int(M.torso[0])
+    assert list(plan.indices) == [*M.base, torso]
+    traj = plan.timed.trajectory
+    assert traj.value(traj.end_time()).ravel()[3] == pytest.approx(0.3)
+    vel, acc = base_limits(CFG)
+    v_torso = float(world.plant.GetVelocityUpperLimits()[world.fetch_slice][torso])
+    v, _ = limit_ratios(traj, np.append(vel, v_torso),
+                        np.append(acc, v_torso * CFG.accel_scale), planar=(0, 1))
+    assert v <= 1.0 + 1e-9
+    for x in sample_trajectory(traj, 0.05):
+        q = M.with_base(q0, x[:3])
+        q[torso] = x[3]
+        assert world.is_free(q)
 
 
 def test_arm_plan_within_joint_limits(world):
