@@ -442,8 +442,8 @@ class Station:
             self._sleep_filter = None
         if asleep:
             if self._all_proximity is None:
-                inspector = self.scene_graph.model_inspector()
-                self._all_proximity = GeometrySet(list(inspector.GetAllGeometryIds(Role.kProximity)))
+                ids = self.scene_graph.model_inspector().GetAllGeometryIds(Role.kProximity)
+                self._all_proximity = GeometrySet(list(ids))
             mine = []
             for index in asleep:
                 if index not in self._body_geometries:

@@ -346,7 +346,9 @@ def retime_path(
     path = _dedupe(np.atleast_2d(np.asarray(path, float)))
     vel = np.asarray(vel_limits, float)
     acc = np.asarray(acc_limits, float)
-    if planar is not None and (vel[planar[0]] != vel[planar[1]] or acc[planar[0]] != acc[planar[1]]):
+    if planar is not None and (
+        vel[planar[0]] != vel[planar[1]] or acc[planar[0]] != acc[planar[1]]
+    ):
         raise ValueError(f"planar joints {planar} need equal limits, got {vel} / {acc}")
     if len(path) == 1:
         traj = PiecewisePolynomial.ZeroOrderHold([0.0, 1e-3], np.column_stack([path[0], path[0]]))
