@@ -6,7 +6,7 @@ default: &default
   random_seed: 0
   station:
     scene: apartment
-    time_step: 0.005
+    time_step: 0.01
     contact_model: point
     discrete_contact_approximation: sap
   episode:

@@ -3,16 +3,18 @@
 For each goal (pick_place, or bring_to_person: both carry ``object_id`` to
 ``receptacle``) the executor plans, in the planning world (planners.collision)
 mirroring the station's current state: the pick standoff and grasp IK, the
-place spot, standoff and IK, then the motions: navigate (arm stowed), open,
-pre-grasp, approach, close, lift, carry posture, transport (navigate holding),
-pre-place, lower, release, retreat, stow, each timed by TOPP-RA and densely
-collision-checked. The carry posture is chosen before the place standoff (the
-standoff must be free for the robot carrying the object in it), and the arm
-stows with the torso left at (at least) the untuck height: the torso moves at
-only 0.1 m/s, so it is not lowered and raised again between goals. Only a
-complete plan is executed, so a planning failure
-(no_ik, planning_timeout, unreachable, not_found) leaves the robot where it
-was, stowed and collision-free.
+place spot, standoff and IK, then the motions: navigate (the torso rising on
+the way), open, pre-grasp, approach, close, lift, carry posture, transport
+(navigate holding), pre-place, lower, release, retreat, travel posture, each
+timed by TOPP-RA and densely collision-checked. The carry posture is chosen
+before the place standoff (the standoff must be free for the robot carrying
+the object in it). Between the goals of an assistance the arm travels in that
+carry posture, empty (out of the tuck, so the next pre-grasp is a short arm
+motion; where the base cannot plan with it, the arm stows first), and
+``execute`` stows it after the last goal, the torso left at (at least) the
+untuck height: the torso moves at only 0.1 m/s. Only a complete plan is
+executed, so a planning failure (no_ik, planning_timeout, unreachable,
+not_found) leaves the robot where it was, collision-free.
 
 Fidelity ``physics``: the station's PD actuators track each trajectory under
 contact dynamics; at grasp the fingers close on the object and a SAP weld
@@ -206,8 +208,9 @@ class AssistanceExecutor:
     # ------------------------------------------------------------ public
 
     def execute(self, assistance: Assistance) -> Outcome:
-        """Execute every goal in turn; a failed goal never stops the others."""
+        """Execute every goal in turn (a failed goal never stops the others), then stow."""
         outcomes = [self.execute_goal(g) for g in assistance.goals]
+        self.stow()
         return Outcome(fidelity=self.fidelity, goals=tuple(outcomes))
 
     def execute_goal(self, goal: Goal) -> GoalOutcome:
@@ -297,11 +300,7 @@ class AssistanceExecutor:
             return q_to
 
         try:
-            # 0. stow first if the arm is out (e.g. after an earlier failure).
-            q_stow_here = m.with_gripper(m.with_base(m.stow, q[m.base]), 0.0)
-            q_stow_here[m.torso] = q[m.torso]
-            if np.max(np.abs(q[m.arm] - q_stow_here[m.arm])) > 1e-3:
-                q = add_arm(arm.plan(q, [q_stow_here], f"{key}/stow first"), q, "stow first")
+            # 0. close the hand if it is open.
             if np.max(np.abs(q[m.gripper])) > 1e-3:
                 q = add_gripper(q, 0.0, "close gripper")
             t0 = time.perf_counter()
@@ -311,10 +310,20 @@ class AssistanceExecutor:
             timings["ik_s"] += grasp.ik.solve_time_s - ik0
             timings["pick_search_s"] = time.perf_counter() - t0
             cand = pick.candidate
-            # 1. navigate to the pick standoff, arm stowed.
+            # 1. navigate to the pick standoff in the arm's travel posture (the last
+            # goal's carry posture), or stowed when the base cannot plan with it.
             # The torso rises on the way to the height it needs at the receptacle.
             torso_to = max(float(pick.q_pregrasp[m.torso[0]]), UNTUCK_TORSO)
-            q = add_base(base.plan(q, pick.base, f"{key}/navigate", torso_to), q, "navigate")
+            nav = None
+            if not self._is_stowed(q):
+                try:
+                    nav = base.plan(q, pick.base, f"{key}/navigate", torso_to)
+                except (PlanningTimeout, InvalidEndpoint, RetimeError):
+                    q = add_arm(arm.plan(q, [self._stow_here(q)], f"{key}/stow first"), q,
+                                "stow first")
+            if nav is None:
+                nav = base.plan(q, pick.base, f"{key}/navigate", torso_to)
+            q = add_base(nav, q, "navigate")
             # 2. open, pre-grasp, approach, close (grasp).
             q = add_gripper(q, cand.open_half_gap, "open gripper")
             q = add_arm(arm.plan(q, [pick.q_pregrasp], f"{key}/pre-grasp"), q, "pre-grasp")
@@ -345,13 +354,16 @@ class AssistanceExecutor:
             with w.without_object(goal.object_id):
                 q = add_gripper(q, cand.open_half_gap, "open gripper", event="release")
                 q = add_arm(arm.straight(q, place.q_retreat, f"{key}/retreat"), q, "retreat")
-            # Stow with the torso where it is (the torso is slow: 0.1 m/s).
-            q_stow = m.with_gripper(m.with_base(m.stow, place.base), cand.open_half_gap)
-            # At least the untuck height: the tuck chain raises it there anyway.
-            q_stow[m.torso] = np.maximum(q[m.torso], UNTUCK_TORSO)
-            if not w.is_free(q_stow):
-                q_stow[m.torso] = m.stow[m.torso]
-            q = add_arm(arm.plan(q, [q_stow], f"{key}/stow"), q, "stow")
+            # The arm travels on in the carry posture (the torso where it is: it is
+            # slow, 0.1 m/s); it stows at the end of the assistance (execute).
+            q_travel = m.with_gripper(m.with_base(q_carry, place.base), cand.open_half_gap)
+            q_travel[m.torso] = q[m.torso]
+            try:
+                q = add_arm(arm.plan(q, [q_travel], f"{key}/travel posture"), q, "travel")
+            except (PlanningTimeout, InvalidEndpoint, RetimeError):
+                q_stow = self._stow_here(q)
+                q_stow[m.gripper] = q[m.gripper]
+                q = add_arm(arm.plan(q, [q_stow], f"{key}/stow"), q, "stow")
             q = add_gripper(q, 0.0, "close gripper")
         except GraspFailure as exc:
             raise GoalFailure(exc.reason, str(exc)) from exc
@@ -364,6 +376,51 @@ class AssistanceExecutor:
         finally:
             self._sync_world()
         return GoalPlan(goal, pick, place, segments, timings)
+
+    def _is_stowed(self, q: np.ndarray) -> bool:
+        m = self.model
+        return bool(np.max(np.abs(q[m.arm] - m.stow[m.arm])) < 1e-3)
+
+    def _stow_here(self, q: np.ndarray) -> np.ndarray:
+        """The stow posture at ``q``'s base, gripper closed, torso at least at the
+        untuck height (the tuck chain raises it there anyway; the torso is slow),
+        or fully down where that height collides."""
+        m = self.model
+        q_stow = m.with_gripper(m.with_base(m.stow, q[m.base]), 0.0)
+        q_stow[m.torso] = np.maximum(q[m.torso], UNTUCK_TORSO)
+        if not self.world.is_free(q_stow):
+            q_stow[m.torso] = m.stow[m.torso]
+        return q_stow
+
+    def stow(self) -> float:
+        """Plan and run the arm into its stow posture (end of an assistance); returns the
+        motion's duration (0 when already stowed or when no stow motion is found)."""
+        st, m = self.station, self.model
+        self._sync_world()
+        q = st.fetch_positions()
+        if self._is_stowed(q) and np.max(np.abs(q[m.gripper])) <= 1e-3:
+            return 0.0
+        try:
+            plan = ArmPlanner(self.world, self.config, self.seed).plan(
+                q, [self._stow_here(q)], f"goal{self.goal_count}/stow"
+            )
+        except (PlanningTimeout, InvalidEndpoint, RetimeError) as exc:
+            log.warning("could not stow the arm: %s", exc)
+            return 0.0
+        traj = expand(plan.timed.trajectory, m.arm_torso, q)
+        q_end = traj.value(traj.end_time()).ravel()
+        segments = [traj]
+        if np.max(np.abs(q_end[m.gripper])) > 1e-3:
+            segments.append(_linear(q_end, m.with_gripper(q_end, 0.0), self.config.gripper_time_s))
+        for seg in segments:
+            if self.fidelity == "physics":
+                st.command_trajectory(seg)
+                st.advance(seg.end_time() - seg.start_time() + 0.05)
+            else:
+                st.set_fetch_positions(seg.value(seg.end_time()).ravel())
+        if self.fidelity == "physics":
+            st.hold_fetch(segments[-1].value(segments[-1].end_time()).ravel())
+        return float(sum(seg.end_time() - seg.start_time() for seg in segments))
 
     def _carry_posture(self, grasp: GraspPlanner, q: np.ndarray, cand) -> np.ndarray:
         """An arm posture holding the object close over the base (else: keep the lift pose)."""

@@ -70,7 +70,7 @@ class StationConfig:
     """
 
     scene: str = "apartment"
-    time_step: float = 0.005
+    time_step: float = 0.01
     contact_model: str = "point"
     discrete_contact_approximation: str = "sap"
     object_friction: float = 0.8

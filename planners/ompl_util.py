@@ -128,8 +128,9 @@ def plan_path(
 
     # OMPL checks edges at its resolution; a denser look (what the retimed
     # trajectory's dense check sees) can still find a grazing contact. Validate the
-    # result at half the edge step and retry once, finer, with the next seed.
-    for attempt in range(2):
+    # result at a quarter of the edge step and retry, each time twice as fine, with
+    # the next seed.
+    for attempt in range(3):
         out = _solve_once(
             lower,
             upper,
@@ -138,7 +139,7 @@ def plan_path(
             goals,
             planner,
             time_limit_s,
-            edge_step / (1 + attempt),
+            edge_step / 2**attempt,
             seed + attempt,
             name,
             simplify,
