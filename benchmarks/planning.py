@@ -130,9 +130,12 @@ def run(fidelity: str, goals, seed: int) -> dict[str, list[float]]:
         station = build_assistance_station(scenario)
         executor = AssistanceExecutor(station, scenario.planning, seed, fidelity)
         for goal in scene_goals:
-            # Each goal starts from the catalog's scene (objects reset, robot stowed).
+            # Each goal starts from the catalog's scene: objects that moved are put
+            # back (a teleport wakes an object, so the others are left asleep); the
+            # robot goes on from where the last goal left it.
             for oid, X in station.handles.scene.X_WO_default.items():
-                station.set_object_pose(oid, X)
+                if np.linalg.norm(station.object_pose(oid).translation() - X.translation()) > 1e-3:
+                    station.set_object_pose(oid, X)
             t0 = time.perf_counter()
             out = executor.execute_goal(goal)
             stats["wall_s"].append(time.perf_counter() - t0)

@@ -61,7 +61,9 @@ class StationConfig:
             times; False simulates every object every step.
         wake_radius: distance (m) from a hand (robot grasp frame, wrist; person's hands)
             within which objects are awake.
-        sleep_speed: an awake object slower than this (m/s and rad/s) may fall asleep.
+        sleep_speed: an awake object slower than this (m/s) may fall asleep...
+        sleep_angular_speed: ...if it also turns slower than this (rad/s; box objects
+            rock in place at a few hundredths of a rad/s under point contact at 10 ms steps).
         sleep_check_period: how often (s of simulated time) sleep and wake are decided.
         settle_seconds: physics time simulated after the person sets an object down.
         clip_step: simulation increment while playing a motion clip (s).
@@ -86,6 +88,7 @@ class StationConfig:
     sleep_resting_objects: bool = True
     wake_radius: float = 0.6
     sleep_speed: float = 0.005
+    sleep_angular_speed: float = 0.05
     sleep_check_period: float = 0.1
     settle_seconds: float = 0.5
     clip_step: float = 0.05

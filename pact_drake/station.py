@@ -426,8 +426,8 @@ class Station:
             if near or carried or now - self._awake_since[object_id] < 3 * period:
                 continue
             V = self.plant.EvalBodySpatialVelocityInWorld(pc, body)
-            if max(np.abs(V.translational()).max(), np.abs(V.rotational()).max()) < \
-                    self.config.sleep_speed:
+            if (np.abs(V.translational()).max() < self.config.sleep_speed
+                    and np.abs(V.rotational()).max() < self.config.sleep_angular_speed):
                 self.plant.SetFreeBodySpatialVelocity(pc, body, SpatialVelocity.Zero())
                 asleep.add(index)
         if frozenset(asleep) != before:
