@@ -21,7 +21,7 @@ from planners.collision import PlanningWorld
 from planners.config import PlanningConfig
 from planners.fetch_model import FetchModel, load_fetch_model
 from planners.ompl_util import path_valid, plan_path, planner_class, problem_seed
-from planners.retime import RetimeResult, retime_path
+from planners.retime import RetimeError, RetimeResult, retime_path
 
 UNTUCK_TORSO = 0.3  # torso height (m) before the arm leaves the tuck
 
@@ -95,12 +95,22 @@ class ArmPlanner:
         """Arm path from ``q_start`` to one of ``q_goals`` (full Fetch q's).
 
         Motions out of (into) the stow posture go through the untuck chain first
-        (last), when that chain is collision-free here.
+        (last), when that chain is collision-free here. A path whose timed
+        trajectory grazes an obstacle between edge checks is planned once more
+        with a fresh seed and edges checked twice as finely.
         """
+        try:
+            return self._plan_once(q_start, q_goals, name, self.config.edge_step_rad)
+        except RetimeError:
+            return self._plan_once(q_start, q_goals, f"{name}/retry",
+                                   self.config.edge_step_rad / 2)
+
+    def _plan_once(
+        self, q_start: np.ndarray, q_goals: list[np.ndarray], name: str, step: float
+    ) -> ArmPlan:
         started = time.perf_counter()
         idx = self.model.arm_torso
         valid = self.validity(q_start)
-        step = self.config.edge_step_rad
         prefix = suffix = None
         if self._is_stowed(q_start):
             chain = self.untuck_chain(q_start)

@@ -48,6 +48,8 @@ def free_sides(catalog: SceneCatalog, rec: Receptacle) -> list[Side]:
     return _SIDES_CACHE[key]
 
 
+MAX_SHORT_MOTION_RAD = 1.0  # most any arm joint may turn in a 10 cm straight motion
+
 class GraspFailure(RuntimeError):
     """No collision-free grasp or place configuration; ``reason`` for the Outcome."""
 
@@ -210,6 +212,19 @@ class GraspPlanner:
             cands += standoff_poses(rec, p_target, dist, laterals, others)
         return [b for b in cands if self.base_free(b, posture)]
 
+    def _close_to(self, q_ref: np.ndarray):
+        """IK acceptance for the short straight motions (approach, lift, lower, retreat):
+        collision-free and within MAX_SHORT_MOTION_RAD of ``q_ref`` in every arm joint, so
+        the joint-space line stays near the Cartesian one (another IK branch would sweep
+        the hand sideways, through the object it just let go)."""
+        idx = self.model.arm
+
+        def accept(q: np.ndarray) -> bool:
+            near = float(np.max(np.abs(np.asarray(q)[idx] - q_ref[idx]))) <= MAX_SHORT_MOTION_RAD
+            return near and self.world.is_free(q)
+
+        return accept
+
     def _edge_free(self, qa: np.ndarray, qb: np.ndarray) -> bool:
         step = self.config.edge_step_rad
         n = max(1, int(np.ceil(np.max(np.abs(qb - qa)) / step)))
@@ -298,7 +313,9 @@ class GraspPlanner:
         if q_grasp is None:
             return None
         X_pre = self._offset(X_WG, -approach_W * self.config.approach_distance_m)
-        q_pre = self._solve(X_pre, q_open, [q_grasp] + self._seeds([])[:2], w.is_free, level)
+        q_pre = self._solve(
+            X_pre, q_open, [q_grasp] + self._seeds([])[:2], self._close_to(q_grasp), level
+        )
         if q_pre is None:
             return None
         with w.without_object(object_id):
@@ -307,7 +324,7 @@ class GraspPlanner:
         q_closed = m.with_gripper(q_grasp, cand.closed_half_gap)
         X_lift = self._offset(X_WG, np.array([0.0, 0.0, lift]))
         with w.holding(object_id, cand.X_OG.inverse()):
-            q_lift = self._solve(X_lift, q_closed, [q_closed], w.is_free, level)
+            q_lift = self._solve(X_lift, q_closed, [q_closed], self._close_to(q_closed), level)
         if q_lift is None:
             return None
         with w.without_object(object_id):
@@ -472,7 +489,7 @@ class GraspPlanner:
             if q_place is None:
                 continue
             X_pre = self._offset(X_WG, np.array([0.0, 0.0, lift]))
-            q_pre = self._solve(X_pre, q_closed, [q_place], w.is_free, level)
+            q_pre = self._solve(X_pre, q_closed, [q_place], self._close_to(q_place), level)
             if q_pre is None or not self._edge_free(q_pre, q_place):
                 continue
             # Release: fingers open, then back off along the approach axis.
@@ -481,7 +498,7 @@ class GraspPlanner:
                 if not w.is_free(q_open):
                     continue
                 X_back = self._offset(X_WG, -approach_W * self.config.approach_distance_m)
-                q_back = self._solve(X_back, q_open, [q_open], w.is_free, level)
+                q_back = self._solve(X_back, q_open, [q_open], self._close_to(q_open), level)
                 if q_back is None or not self._edge_free(q_open, q_back):
                     continue
             return PlacePlan(rec.id, base, X_WO, q_pre, q_place, q_back)
