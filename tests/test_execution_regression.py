@@ -121,5 +121,10 @@ def test_same_seed_same_trajectory_and_final_poses():
             [sample_trajectory(s.trajectory, 0.1) for s in executor.last_plan.segments]
         )
         runs.append((samples, outcomes[0].final_position, outcomes[0].final_rpy))
+        # The arm travelled in the carry posture; the assistance ends with it stowed.
+        assert executor.last_plan.segments[-2].name == "travel"
+        q = executor.station.fetch_positions()
+        m = executor.model
+        np.testing.assert_allclose(q[m.arm], m.stow[m.arm], atol=0.02)
     np.testing.assert_array_equal(runs[0][0], runs[1][0])
     assert runs[0][1] == runs[1][1] and runs[0][2] == runs[1][2]
