@@ -413,13 +413,9 @@ class AssistanceExecutor:
         if np.max(np.abs(q_end[m.gripper])) > 1e-3:
             segments.append(_linear(q_end, m.with_gripper(q_end, 0.0), self.config.gripper_time_s))
         for seg in segments:
-            if self.fidelity == "physics":
-                st.command_trajectory(seg)
-                st.advance(seg.end_time() - seg.start_time() + 0.05)
-            else:
-                st.set_fetch_positions(seg.value(seg.end_time()).ravel())
+            q_end = self._move(seg)
         if self.fidelity == "physics":
-            st.hold_fetch(segments[-1].value(segments[-1].end_time()).ravel())
+            st.hold_fetch(q_end)
         return float(sum(seg.end_time() - seg.start_time() for seg in segments))
 
     def _carry_posture(self, grasp: GraspPlanner, q: np.ndarray, cand) -> np.ndarray:
@@ -445,12 +441,10 @@ class AssistanceExecutor:
         held_weld = None
         held_X_GO = None
         for seg in plan.segments:
+            q_end = self._move(seg.trajectory)
             if self.fidelity == "physics":
-                st.command_trajectory(seg.trajectory)
-                st.advance(seg.duration + 0.05)
                 if held_X_GO is not None and held_weld is None:
                     self._carry_kinematically(held_X_GO, plan.goal.object_id)
-                q_end = seg.trajectory.value(seg.trajectory.end_time()).ravel()
                 err = np.abs(st.fetch_positions() - q_end)
                 if (
                     np.max(err[self.model.arm_torso]) > 0.05
@@ -458,11 +452,8 @@ class AssistanceExecutor:
                 ):
                     st.hold_fetch()
                     return "collision"
-            else:
-                q_end = seg.trajectory.value(seg.trajectory.end_time()).ravel()
-                st.set_fetch_positions(q_end)
-                if held_X_GO is not None:
-                    st.set_object_pose(plan.goal.object_id, st.X_WG().multiply(held_X_GO))
+            elif held_X_GO is not None:
+                st.set_object_pose(plan.goal.object_id, st.X_WG().multiply(held_X_GO))
             if seg.event == "grasp":
                 held_X_GO = plan.pick.X_GO
                 X_WO = st.X_WG().multiply(held_X_GO)
@@ -489,26 +480,21 @@ class AssistanceExecutor:
                 held_X_GO = None
                 held_weld = None
         if self.fidelity == "physics":
-            st.hold_fetch(
-                plan.segments[-1].trajectory.value(plan.segments[-1].trajectory.end_time()).ravel()
-            )
+            st.hold_fetch(q_end)
             st.advance(self.config.settle_time_s)
         return "ok"
 
-    def _recover(self) -> None:
-        """After a failed execution: open the hand and plan the arm back to stow."""
-        st, m = self.station, self.model
-        try:
-            self._sync_world()
-            q = st.fetch_positions()
-            q_stow = m.with_gripper(m.with_base(m.stow, q[m.base]), 0.0)
-            plan = ArmPlanner(self.world, self.config, self.seed).plan(q, [q_stow], "recover")
-            traj = expand(plan.timed.trajectory, m.arm_torso, q)
-            st.command_trajectory(traj)
-            st.advance(traj.end_time() - traj.start_time() + 0.1)
-        except (PlanningTimeout, InvalidEndpoint, RetimeError) as exc:
-            log.warning("could not return to stow after a failure: %s", exc)
-            st.hold_fetch()
+    def _move(self, trajectory) -> np.ndarray:
+        """Track ``trajectory`` under physics (plus 50 ms to settle), or set its end
+        configuration (kinematic); returns that end configuration."""
+        st = self.station
+        q_end = trajectory.value(trajectory.end_time()).ravel()
+        if self.fidelity == "physics":
+            st.command_trajectory(trajectory)
+            st.advance(trajectory.end_time() - trajectory.start_time() + 0.05)
+        else:
+            st.set_fetch_positions(q_end)
+        return q_end
 
     def _carry_kinematically(self, X_GO: RigidTransform, object_id: str) -> None:
         self.station.set_object_pose(object_id, self.station.X_WG().multiply(X_GO))

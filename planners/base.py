@@ -18,7 +18,6 @@ its timed trajectory; the first that does is returned.
 
 from __future__ import annotations
 
-import dataclasses
 import math
 import time
 from dataclasses import dataclass
@@ -56,32 +55,13 @@ def base_limits(config: PlanningConfig) -> tuple[np.ndarray, np.ndarray]:
     return v, a
 
 
-def planar_ratios(traj, config: PlanningConfig) -> tuple[float, float]:
-    """Largest planar speed / max_base_speed and planar acceleration / max_base_accel."""
-    breaks = np.asarray(traj.get_segment_times())
-    ts = np.unique(
-        np.concatenate([np.linspace(a, b, 9) for a, b in zip(breaks[:-1], breaks[1:], strict=True)])
-    )
-    v = max(float(np.linalg.norm(traj.EvalDerivative(t, 1).ravel()[:2])) for t in ts)
-    a = 0.0
-    for k in range(traj.get_number_of_segments()):
-        for t in (breaks[k] + 1e-9, breaks[k + 1] - 1e-9):
-            a = max(a, float(np.linalg.norm(traj.EvalDerivative(t, 2).ravel()[:2])))
-    return v / config.max_base_speed, a / config.max_base_accel
-
-
-def limit_planar_speed(traj, config: PlanningConfig):
-    """Slow ``traj`` uniformly in time if its planar speed or acceleration exceeds the limits.
-
-    Retiming already limits the planar norm (between TOPP-RA's grid points a
-    spline can still exceed it slightly). Scaling time by k (the same path)
-    divides speed by k and acceleration by k^2.
-    """
-    v_ratio, a_ratio = planar_ratios(traj, config)
-    k = max(1.0, v_ratio / 0.995, math.sqrt(a_ratio / 0.995))
-    if k > 1.0:
-        traj.ScaleTime(k)
-    return traj
+def _arc_fractions(points: np.ndarray) -> np.ndarray | None:
+    """Cumulative polyline length at each point, as a fraction of the total (None if ~0)."""
+    steps = np.linalg.norm(np.diff(points, axis=0), axis=1)
+    total = float(steps.sum())
+    if total < 1e-6:
+        return None
+    return np.concatenate([[0.0], np.cumsum(steps)]) / total
 
 
 def respread_yaw(path: np.ndarray) -> np.ndarray:
@@ -89,11 +69,9 @@ def respread_yaw(path: np.ndarray) -> np.ndarray:
 
     A path with no planar length (a turn in place) is returned unchanged.
     """
-    steps = np.linalg.norm(np.diff(path[:, :2], axis=0), axis=1)
-    total = float(steps.sum())
-    if total < 1e-6 or len(path) < 3:
+    s = _arc_fractions(path[:, :2])
+    if s is None or len(path) < 3:
         return path.copy()
-    s = np.concatenate([[0.0], np.cumsum(steps)]) / total
     out = path.copy()
     out[:, 2] = path[0, 2] + (path[-1, 2] - path[0, 2]) * s
     return out
@@ -101,11 +79,9 @@ def respread_yaw(path: np.ndarray) -> np.ndarray:
 
 def with_torso(path: np.ndarray, torso_from: float, torso_to: float) -> np.ndarray:
     """Append a torso column moving linearly along the path's (x, y, yaw) length."""
-    steps = np.linalg.norm(np.diff(path, axis=0), axis=1)
-    total = float(steps.sum())
-    s = np.concatenate([[0.0], np.cumsum(steps)]) / total if total > 1e-9 else np.linspace(
-        0.0, 1.0, len(path)
-    )
+    s = _arc_fractions(path)
+    if s is None:
+        s = np.linspace(0.0, 1.0, len(path))
     return np.column_stack([path, torso_from + (torso_to - torso_from) * s])
 
 
@@ -218,10 +194,6 @@ class BasePlanner:
             except RetimeError as exc:
                 failures.append(str(exc))
                 continue
-            limit_planar_speed(timed.trajectory, self.config)
-            timed = dataclasses.replace(
-                timed, duration_s=timed.trajectory.end_time() - timed.trajectory.start_time()
-            )
             indices = base_torso if variant.shape[1] == 4 else base_only
             return BasePlan(variant, timed, time.perf_counter() - started, indices)
         raise RetimeError(name, "; ".join(failures))

@@ -31,6 +31,7 @@ BASE_RADIUS = 0.28
 SHOULDER_HEIGHT_RANGE = (0.78, 1.17)  # shoulder-lift joint height, torso down / up
 ARM_REACH = 0.95  # shoulder-lift joint to grasp frame, arm straight
 LEVEL_WRIST_BAND = 0.04  # wrist height band around the grasp frame under a board (m)
+MAX_SHORT_MOTION_RAD = 1.0  # most any arm joint may turn in a 10 cm straight motion
 
 
 _SIDES_CACHE: dict[tuple[int, str], list[Side]] = {}
@@ -47,8 +48,6 @@ def free_sides(catalog: SceneCatalog, rec: Receptacle) -> list[Side]:
         _SIDES_CACHE[key] = accessible_sides(catalog, rec, SceneRules(), grid)
     return _SIDES_CACHE[key]
 
-
-MAX_SHORT_MOTION_RAD = 1.0  # most any arm joint may turn in a 10 cm straight motion
 
 class GraspFailure(RuntimeError):
     """No collision-free grasp or place configuration; ``reason`` for the Outcome."""

@@ -26,7 +26,7 @@ import toppra.algorithm as talgo
 import toppra.constraint as tconstraint
 from pydrake.trajectories import PiecewisePolynomial
 
-from planners.ompl_util import all_valid
+from planners.ompl_util import all_valid, path_valid
 
 logging.getLogger("toppra").setLevel(logging.WARNING)
 
@@ -101,7 +101,7 @@ def round_corners_where_free(
         chosen = None
         for cut in sorted(cuts, reverse=True):
             corner = round_corners(path[k - 1 : k + 2], cut)[1:-1]
-            if is_valid is None or _polyline_valid(np.vstack([rows[-1], corner]), is_valid, step):
+            if is_valid is None or path_valid(np.vstack([rows[-1], corner]), is_valid, step):
                 chosen = corner
                 break
         if chosen is None:
@@ -137,10 +137,6 @@ def _concatenate(parts: Sequence[PiecewisePolynomial]) -> PiecewisePolynomial:
         out = PiecewisePolynomial(out)
         out.ConcatenateInTime(part)
     return out
-
-
-def _polyline_valid(path: np.ndarray, is_valid: Callable[[np.ndarray], bool], step: float) -> bool:
-    return all_valid(_densify(path, step)[1:], is_valid)
 
 
 def _dedupe(path: np.ndarray, tol: float = 1e-9) -> np.ndarray:

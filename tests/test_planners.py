@@ -8,7 +8,7 @@ from pydrake.math import RigidTransform
 
 from pact_drake.catalog import load_object_kinds, load_scene
 from planners.arm import ArmPlanner, shortcut
-from planners.base import BasePlanner, base_limits, planar_ratios, respread_yaw
+from planners.base import BasePlanner, base_limits, respread_yaw
 from planners.collision import PlanningWorld
 from planners.config import PlanningConfig
 from planners.fetch_model import load_fetch_model
@@ -165,7 +165,7 @@ def test_base_plan_respects_speed_limits_and_avoids_collisions(world):
     v, a = limit_ratios(plan.timed.trajectory, vel, acc)
     assert v <= 1.0 + 1e-9 and a <= 1.0 + 1e-9
     # The planar speed (not only each axis) keeps max_base_speed.
-    v_planar, a_planar = planar_ratios(plan.timed.trajectory, CFG)
+    v_planar, a_planar = limit_ratios(plan.timed.trajectory, vel, acc, planar=(0, 1))
     assert v_planar <= 1.0 + 1e-9 and a_planar <= 1.0 + 1e-9
     assert plan.timed.duration_s == pytest.approx(plan.timed.trajectory.end_time())
     for xyt in sample_trajectory(plan.timed.trajectory, 0.05):
