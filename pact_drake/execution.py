@@ -53,6 +53,9 @@ from planners.retime import RetimeError
 log = logging.getLogger(__name__)
 
 FIDELITIES = ("physics", "kinematic")
+# Grasp-frame spots (forward of the base centre, height; None = carry_height_m) tried
+# in turn for the carry posture.
+CARRY_SPOTS = ((0.3, None), (0.3, 1.2), (0.4, None), (0.4, 0.9), (0.3, 0.9), (0.5, None))
 _WELD_REGISTRY: dict[int, dict[tuple[str, str], object]] = {}
 
 
@@ -306,7 +309,8 @@ class AssistanceExecutor:
             t0 = time.perf_counter()
             ik0 = grasp.ik.solve_time_s
             target = self.station.catalog.receptacle(goal.receptacle)
-            pick = grasp.plan_pick(goal.object_id, target=target)
+            arriving = None if self._is_stowed(q) else q  # the stow is a poor IK seed
+            pick = grasp.plan_pick(goal.object_id, target=target, arriving=arriving)
             timings["ik_s"] += grasp.ik.solve_time_s - ik0
             timings["pick_search_s"] = time.perf_counter() - t0
             cand = pick.candidate
@@ -328,7 +332,7 @@ class AssistanceExecutor:
             q = add_gripper(q, cand.open_half_gap, "open gripper")
             q = add_arm(arm.plan(q, [pick.q_pregrasp], f"{key}/pre-grasp"), q, "pre-grasp")
             with w.without_object(goal.object_id):
-                q = add_arm(arm.straight(q, pick.q_grasp, f"{key}/approach"), q, "approach")
+                q = add_arm(arm.follow(q, list(pick.approach), f"{key}/approach"), q, "approach")
             q = add_gripper(q, cand.closed_half_gap, "close gripper", event="grasp")
             # 3. lift (checked without the object: it only rises off its support).
             with w.without_object(goal.object_id):
@@ -337,6 +341,9 @@ class AssistanceExecutor:
                 )
             q = add_arm(lift, q, "lift")
             w.attach(goal.object_id, pick.X_GO)
+            if pick.extraction is not None:  # out from under a shelf board
+                slide = list(pick.extraction)
+                q = add_arm(arm.follow(q, slide, f"{key}/extract"), q, "extract")
             # 4. carry posture, transport, place.
             t0 = time.perf_counter()
             ik0 = grasp.ik.solve_time_s
@@ -347,13 +354,20 @@ class AssistanceExecutor:
             q = add_arm(arm.plan(q, [q_carry], f"{key}/carry"), q, "carry")
             torso_to = float(place.q_preplace[m.torso[0]])
             q = add_base(base.plan(q, place.base, f"{key}/transport", torso_to), q, "transport")
-            q = add_arm(arm.plan(q, [place.q_preplace], f"{key}/pre-place"), q, "pre-place")
+            if place.insertion is None:
+                q = add_arm(arm.plan(q, [place.q_preplace], f"{key}/pre-place"), q, "pre-place")
+            else:
+                # Under a board: to the front of the shelf, then slide the object in.
+                pre = arm.plan(q, [place.insertion[0]], f"{key}/pre-insert")
+                q = add_arm(pre, q, "pre-insert")
+                slide = [*place.insertion[1:], place.q_preplace]
+                q = add_arm(arm.follow(q, slide, f"{key}/insert"), q, "insert")
             q = add_arm(arm.straight(q, place.q_place, f"{key}/lower"), q, "lower")
             # 5. release, retreat, stow.
             w.detach(place.X_WO)
             with w.without_object(goal.object_id):
                 q = add_gripper(q, cand.open_half_gap, "open gripper", event="release")
-                q = add_arm(arm.straight(q, place.q_retreat, f"{key}/retreat"), q, "retreat")
+                q = add_arm(arm.follow(q, list(place.retreat), f"{key}/retreat"), q, "retreat")
             # The arm travels on in the carry posture (the torso where it is: it is
             # slow, 0.1 m/s); it stows at the end of the assistance (execute).
             q_travel = m.with_gripper(m.with_base(q_carry, place.base), cand.open_half_gap)
@@ -424,8 +438,10 @@ class AssistanceExecutor:
         x, y, yaw = q[m.base]
         R_WB = RollPitchYaw(0, 0, yaw).ToRotationMatrix()
         X_WG_now = w.X_WG(q)
-        # Keep the gripper's orientation relative to the base; bring it in and up.
-        for forward, height in ((0.3, cfg.carry_height_m), (0.3, 1.2), (0.4, cfg.carry_height_m)):
+        # Keep the gripper's orientation relative to the base; bring it in and up
+        # (a level side grasp cannot come in close at shoulder height: lower then).
+        for forward, height in CARRY_SPOTS:
+            height = cfg.carry_height_m if height is None else height
             p = np.array([x, y, 0.0]) + R_WB.multiply(np.array([forward, 0.0, 0.0]))
             p[2] = height
             X = RigidTransform(X_WG_now.rotation(), p)

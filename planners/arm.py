@@ -20,7 +20,14 @@ import numpy as np
 from planners.collision import PlanningWorld
 from planners.config import PlanningConfig
 from planners.fetch_model import FetchModel, load_fetch_model
-from planners.ompl_util import path_valid, plan_path, planner_class, problem_seed
+from planners.ompl_util import (
+    PlanningTimeout,
+    path_valid,
+    plan_path,
+    planner_class,
+    problem_seed,
+    shortcut,
+)
 from planners.retime import RetimeError, RetimeResult, retime_path
 
 UNTUCK_TORSO = 0.3  # torso height (m) before the arm leaves the tuck
@@ -43,20 +50,6 @@ def joint_limits(
     # Fetch velocities follow its positions (no quaternion joints).
     vel = plant.GetVelocityUpperLimits()[world.fetch_slice][indices]
     return lo, hi, vel
-
-
-def shortcut(path: np.ndarray, valid, step: float) -> np.ndarray:
-    """Greedy shortcut: from each kept waypoint jump to the farthest one a
-    collision-free straight edge (checked every ``step``) reaches."""
-    out = [path[0]]
-    i = 0
-    while i < len(path) - 1:
-        j = len(path) - 1
-        while j > i + 1 and not path_valid(np.vstack([path[i], path[j]]), valid, step):
-            j -= 1
-        out.append(path[j])
-        i = j
-    return np.array(out)
 
 
 class ArmPlanner:
@@ -171,13 +164,17 @@ class ArmPlanner:
         self, q_start: np.ndarray, q_goal: np.ndarray, name: str, check: bool = True
     ) -> ArmPlan:
         """A straight joint-space motion (approach, lift, retreat)."""
+        return self.follow(q_start, [q_goal], name, check)
+
+    def follow(
+        self, q_start: np.ndarray, waypoints: list[np.ndarray], name: str, check: bool = True
+    ) -> ArmPlan:
+        """Straight joint-space motions through ``waypoints`` (full Fetch q's) in turn."""
         started = time.perf_counter()
         idx = self.model.arm_torso
         valid = self.validity(q_start)
-        path = np.vstack([np.asarray(q_start)[idx], np.asarray(q_goal)[idx]])
+        path = np.vstack([np.asarray(q)[idx] for q in [q_start, *waypoints]])
         if check and not path_valid(path, valid, self.config.edge_step_rad):
-            from planners.ompl_util import PlanningTimeout
-
             raise PlanningTimeout(name, 0.0, "straight motion collides")
         timed = self.retime(path, valid if check else None, name)
         return ArmPlan(path, timed, time.perf_counter() - started)

@@ -7,6 +7,13 @@ solved by Drake IK and accepted only if collision-free in the planning world.
 ``plan_place`` samples placements on the target receptacle's free surface
 (away from other objects, under its clearance), with standoff poses on its
 accessible sides, and solves pre-place, place and retreat.
+
+Under a shelf board the hand and the held object move in and out as chains of
+short straight joint motions (``_slide_out``): the open hand comes in from in
+front of the shelf, the lifted object slides out past the front edge, a placed
+object slides in from outside and the open hand backs out, so the arm planner
+plans only between open-space configurations. Each chain goes as far as the arm
+reaches from the standoff; a placement whose chains clear the edge is preferred.
 """
 
 from __future__ import annotations
@@ -26,12 +33,18 @@ from planners.collision import _FAR_AWAY, PlanningWorld
 from planners.config import PlanningConfig
 from planners.grasp_geometry import GraspCandidate, grasp_candidates
 from planners.ik import FetchIK
+from planners.ompl_util import path_valid
 
 BASE_RADIUS = 0.28
 SHOULDER_HEIGHT_RANGE = (0.78, 1.17)  # shoulder-lift joint height, torso down / up
 ARM_REACH = 0.95  # shoulder-lift joint to grasp frame, arm straight
 LEVEL_WRIST_BAND = 0.04  # wrist height band around the grasp frame under a board (m)
 MAX_SHORT_MOTION_RAD = 1.0  # most any arm joint may turn in a 10 cm straight motion
+IK_SOLUTIONS_TRIED = 3  # grasp/place IK solutions tried before the next candidate
+PLACE_TRIES_AFTER_FALLBACK = 6  # placements tried for full slides once a fallback is found
+SLIDE_STEP_M = 0.1  # Cartesian step of the straight chains in and out under a shelf board
+INSERT_MARGIN_M = 0.04  # the held object (the fingertips) clears the shelf's edge by this
+FINGERTIP_REACH_M = 0.03  # fingertips ahead of the grasp frame
 
 
 _SIDES_CACHE: dict[tuple[int, str], list[Side]] = {}
@@ -63,9 +76,15 @@ class PickPlan:
     candidate: GraspCandidate
     base: np.ndarray  # x, y, yaw
     q_pregrasp: np.ndarray
-    q_grasp: np.ndarray
+    approach: np.ndarray  # (k, n) Fetch q's from after q_pregrasp to the grasp, straight steps
     q_lift: np.ndarray
     X_WO: RigidTransform
+    # Under a shelf board: Fetch q's sliding the lifted object out past the front edge.
+    extraction: np.ndarray | None = None
+
+    @property
+    def q_grasp(self) -> np.ndarray:
+        return self.approach[-1]
 
     @property
     def X_GO(self) -> RigidTransform:
@@ -79,7 +98,17 @@ class PlacePlan:
     X_WO: RigidTransform  # where the object is released (slightly above the surface)
     q_preplace: np.ndarray
     q_place: np.ndarray
-    q_retreat: np.ndarray
+    retreat: np.ndarray  # (k, n) Fetch q's backing the open hand away, straight steps
+    # Under a shelf board: Fetch q's from outside the shelf (first row, where the
+    # arm planner goes) in straight steps to just before q_preplace.
+    insertion: np.ndarray | None = None
+    # False when the insertion or the retreat under a board stops short of the edge.
+    slides_complete: bool = True
+
+    @property
+    def q_retreat(self) -> np.ndarray:
+        """Where the arm ends after the release."""
+        return self.retreat[-1]
 
 
 def _yaw_of(vec: np.ndarray) -> float:
@@ -152,6 +181,7 @@ class GraspPlanner:
         self.ik = FetchIK()
         self.model = self.ik.model
         self.ik_budget = 0
+        self.seed_postures: list[np.ndarray] = []  # first IK seeds of the current pick/place
 
     # -------------------------------------------------------------- helpers
 
@@ -166,17 +196,34 @@ class GraspPlanner:
             seeds.append(q)
         return seeds
 
-    def _solve(self, X_WG, q_fixed, seeds, accept, level: bool = False) -> np.ndarray | None:
-        """IK within the budget; ``level`` first tries a level wrist (under shelf boards)."""
+    def _solve(
+        self, X_WG, q_fixed, seeds, accept, level: bool = False, nominal=None,
+        hold_torso: bool = False,
+    ) -> np.ndarray | None:
+        """IK within the budget; ``level`` first tries a level wrist (under shelf boards).
+        ``nominal``: the posture the solution stays near (default: Fetch's ready pose);
+        ``hold_torso``: the torso stays at ``q_fixed``'s height."""
         if self.ik_budget <= 0:
             return None
         self.ik_budget -= len(seeds)
+        options = {"accept": accept, "nominal": nominal, "hold_torso": hold_torso}
         if level:
             band = (-LEVEL_WRIST_BAND, LEVEL_WRIST_BAND)
-            sol = self.ik.solve(X_WG, q_fixed, seeds, accept=accept, level_band=band)
+            sol = self.ik.solve(X_WG, q_fixed, seeds, level_band=band, **options)
             if sol is not None:
                 return sol
-        return self.ik.solve(X_WG, q_fixed, seeds, accept=accept)
+        return self.ik.solve(X_WG, q_fixed, seeds, **options)
+
+    def _solve_near(self, X_WG, q_fixed, q_ref, level: bool) -> np.ndarray | None:
+        """IK for the end of a short straight motion from ``q_ref``: seeded at and
+        pulled towards ``q_ref``, accepted only near it (``_close_to``). The torso
+        (slow: 0.1 m/s) is held where ``q_fixed`` has it, else moves too."""
+        accept = self._close_to(q_ref)
+        for hold in (True, False):
+            q = self._solve(X_WG, q_fixed, [q_ref], accept, level, nominal=q_ref, hold_torso=hold)
+            if q is not None:
+                return q
+        return None
 
     def stowed_at(self, base: np.ndarray, half_gap: float = 0.0) -> np.ndarray:
         return self.model.with_gripper(self.model.with_base(self.model.stow, base), half_gap)
@@ -225,18 +272,21 @@ class GraspPlanner:
         return accept
 
     def _edge_free(self, qa: np.ndarray, qb: np.ndarray) -> bool:
-        step = self.config.edge_step_rad
-        n = max(1, int(np.ceil(np.max(np.abs(qb - qa)) / step)))
-        return all(self.world.is_free(qa + (qb - qa) * (k / n)) for k in range(n + 1))
+        """The straight joint-space motion ``qa`` -> ``qb`` is free (batched checks)."""
+        valid = self.world.validity(qa, np.arange(len(qa)))
+        return path_valid(np.vstack([qa, qb]), valid, self.config.edge_step_rad)
 
     def _offset(self, X: RigidTransform, d_W: np.ndarray) -> RigidTransform:
         return RigidTransform(X.rotation(), X.translation() + d_W)
 
+    @staticmethod
+    def top_grasp_fits(kind: ObjectKind, rec: Receptacle | None) -> bool:
+        """A top grasp leaves the hand room above the object on ``rec`` (or no board)."""
+        return rec is None or rec.clearance is None or rec.clearance - kind.size[2] > 0.25
+
     def _ordered_candidates(self, kind: ObjectKind, rec: Receptacle | None) -> list[GraspCandidate]:
         cands = grasp_candidates(kind, clearance_margin=self.config.padding_m + 0.006)
-        room_above = None if rec is None or rec.clearance is None else rec.clearance - kind.size[2]
-        top_ok = room_above is None or room_above > 0.25
-        if not top_ok:
+        if not self.top_grasp_fits(kind, rec):
             cands = [c for c in cands if not c.is_top]
         if rec is not None and rec.clearance is not None:
             # Under a board the forearm cannot come down from above: side grasps first.
@@ -251,12 +301,20 @@ class GraspPlanner:
 
     # ---------------------------------------------------------------- pick
 
-    def plan_pick(self, object_id: str, target: Receptacle | None = None) -> PickPlan:
+    def plan_pick(
+        self,
+        object_id: str,
+        target: Receptacle | None = None,
+        arriving: np.ndarray | None = None,
+    ) -> PickPlan:
         """Standoff and configurations to pick ``object_id`` from where it is now.
 
         With a ``target`` under a clearance (a shelf) side grasps come first:
-        a top grasp cannot set the object down under a board.
+        a top grasp cannot set the object down under a board. ``arriving`` (a
+        Fetch q) is the arm posture the robot comes in with: the first IK seed,
+        so the grasp tends to lie on its branch (a shorter arm motion).
         """
+        self.seed_postures = [] if arriving is None else [np.asarray(arriving, float)]
         w = self.world
         kind = w.kinds[w.catalog.object(object_id).kind]
         X_WO = w.object_pose(object_id)
@@ -275,22 +333,17 @@ class GraspPlanner:
         lift = self.lift_height(kind, rec)
         self.ik_budget = self.config.ik_budget
         candidates = self._ordered_candidates(kind, rec)
+        groups = [candidates]
         if target is not None and target.clearance is not None:
-            candidates = [c for c in candidates if not c.is_top] + [
-                c for c in candidates if c.is_top
+            # A shelf target takes the object in a side grasp: every standoff is tried
+            # with side grasps first, and a top grasp only if it fits under the board.
+            groups = [
+                [c for c in candidates if not c.is_top],
+                [c for c in candidates if c.is_top and self.top_grasp_fits(kind, target)],
             ]
-        for base in standoffs[: self.config.max_standoffs]:
-            forward = np.array([math.cos(base[2]), math.sin(base[2]), 0.0])
-            for cand in candidates:
-                X_WG = X_WO.multiply(cand.X_OG)
-                approach_W = X_WG.rotation().col(0)
-                if not cand.is_top and float(approach_W @ forward) < 0.5:
-                    continue
-                if not within_reach(base, X_WG.translation()):
-                    continue
-                plan = self._try_pick(
-                    object_id, cand, base, X_WO, X_WG, approach_W, lift, rec.clearance is not None
-                )
+        for group in groups:
+            for base in standoffs[: self.config.max_standoffs]:
+                plan = self._pick_from(object_id, group, base, X_WO, lift, rec)
                 if plan is not None:
                     return plan
                 if self.ik_budget <= 0:
@@ -299,37 +352,93 @@ class GraspPlanner:
             "no_ik", f"no collision-free grasp of '{object_id}' on '{rec.id}' from any standoff"
         )
 
+    def _pick_from(self, object_id, candidates, base, X_WO, lift, rec) -> PickPlan | None:
+        """The first of ``candidates`` that picks the object from standoff ``base``."""
+        forward = np.array([math.cos(base[2]), math.sin(base[2]), 0.0])
+        for cand in candidates:
+            X_WG = X_WO.multiply(cand.X_OG)
+            approach_W = np.array(X_WG.rotation().col(0))
+            if not cand.is_top and float(approach_W @ forward) < 0.5:
+                continue
+            if not within_reach(base, X_WG.translation()):
+                continue
+            plan = self._try_pick(object_id, cand, base, X_WO, X_WG, approach_W, lift, rec)
+            if plan is not None or self.ik_budget <= 0:
+                return plan
+        return None
+
+    def _solutions(self, X_WG, q_fixed, seeds, accept, level: bool) -> Iterator[np.ndarray]:
+        """Distinct IK solutions, one seed at a time (at most ``IK_SOLUTIONS_TRIED``).
+
+        The first solution may sit at joint limits where the short straight motions
+        from it have no nearby solution; the caller then goes on to the next.
+        """
+        found: list[np.ndarray] = []
+        for seed in seeds:
+            q = self._solve(X_WG, q_fixed, [seed], accept, level)
+            if q is None:
+                if self.ik_budget <= 0:
+                    return
+                continue
+            if any(np.max(np.abs(q - other)) < 0.05 for other in found):
+                continue
+            found.append(q)
+            yield q
+            if len(found) >= IK_SOLUTIONS_TRIED:
+                return
+
     def _try_pick(
-        self, object_id, cand, base, X_WO, X_WG, approach_W, lift, under_board: bool = False
+        self, object_id, cand, base, X_WO, X_WG, approach_W, lift, rec: Receptacle
     ) -> PickPlan | None:
+        """Grasp, approach and lift configurations from standoff ``base``.
+
+        Under a shelf board the open hand comes in from in front of the shelf
+        (the pre-grasp has the fingertips clear of the front edge) and the lifted
+        object slides out past the edge (``PickPlan.extraction``).
+        """
         w, m = self.world, self.model
         q_open = m.with_gripper(m.with_base(m.ready, base), cand.open_half_gap)
-        level = not cand.is_top and under_board
-        with w.without_object(object_id):
-            q_grasp = self._solve(
-                X_WG, q_open, self._seeds([m.ready, m.stow]), w.is_free, level=level
+        level = not cand.is_top and rec.clearance is not None
+        back = -np.asarray(approach_W, float)
+        approach = self.config.approach_distance_m
+        if level:
+            out = depth_inside(rec, X_WG.translation(), back) + FINGERTIP_REACH_M
+            approach = max(approach, out + INSERT_MARGIN_M)
+        seeds = self._seeds([*self.seed_postures, m.ready, m.stow])
+        grasps = self._solutions(X_WG, q_open, seeds, w.is_free, level)
+        while True:
+            with w.without_object(object_id):
+                q_grasp = next(grasps, None)
+                if q_grasp is None:
+                    return None
+                slid = self._slide_out(
+                    X_WG, q_grasp, back, approach, level, minimum=self.config.approach_distance_m
+                )
+            if slid is None or not w.is_free(slid[0][-1]):
+                continue
+            chain = slid[0]
+            approach_path = np.vstack([chain[-2::-1], q_grasp[None]])
+            q_closed = m.with_gripper(q_grasp, cand.closed_half_gap)
+            X_lift = self._offset(X_WG, np.array([0.0, 0.0, lift]))
+            with w.holding(object_id, cand.X_OG.inverse()):
+                q_lift = self._solve_near(X_lift, q_closed, q_closed, level)
+            if q_lift is None:
+                continue
+            with w.without_object(object_id):
+                if not self._edge_free(q_closed, q_lift):
+                    continue
+            extraction = None
+            if level:
+                kind = w.kinds[w.catalog.object(object_id).kind]
+                out = depth_inside(rec, X_WO.translation(), back) + footprint_radius(kind)
+                with w.holding(object_id, cand.X_OG.inverse()):
+                    slide, _ = self._slide_out(
+                        X_lift, q_lift, back, out + INSERT_MARGIN_M, level, 0.0
+                    )
+                extraction = slide if len(slide) else None
+            return PickPlan(
+                object_id, cand, base, chain[-1], approach_path, q_lift, X_WO, extraction
             )
-        if q_grasp is None:
-            return None
-        X_pre = self._offset(X_WG, -approach_W * self.config.approach_distance_m)
-        q_pre = self._solve(
-            X_pre, q_open, [q_grasp] + self._seeds([])[:2], self._close_to(q_grasp), level
-        )
-        if q_pre is None:
-            return None
-        with w.without_object(object_id):
-            if not self._edge_free(q_pre, q_grasp):
-                return None
-        q_closed = m.with_gripper(q_grasp, cand.closed_half_gap)
-        X_lift = self._offset(X_WG, np.array([0.0, 0.0, lift]))
-        with w.holding(object_id, cand.X_OG.inverse()):
-            q_lift = self._solve(X_lift, q_closed, [q_closed], self._close_to(q_closed), level)
-        if q_lift is None:
-            return None
-        with w.without_object(object_id):
-            if not self._edge_free(q_closed, q_lift):
-                return None
-        return PickPlan(object_id, cand, base, q_pre, q_grasp, q_lift, X_WO)
 
     # ---------------------------------------------------------------- place
 
@@ -338,11 +447,7 @@ class GraspPlanner:
     ) -> list[np.ndarray]:
         """Object centre positions on the free part of ``rec``'s surface (S-frame xy -> W)."""
         w = self.world
-        radius = (
-            0.5 * math.hypot(kind.size[0], kind.size[1])
-            if kind.shape == "box"
-            else kind.size[0] / 2
-        )
+        radius = footprint_radius(kind)
         margin = radius + self.config.place_edge_margin_m
         hx, hy = rec.extent[0] / 2 - margin, rec.extent[1] / 2 - margin
         if hx < 0 or hy < 0:
@@ -431,9 +536,10 @@ class GraspPlanner:
         The planning world must hold the object (``PlanningWorld.attach``).
         ``carry`` (a Fetch q) is the posture the robot arrives in: standoffs
         where it (with the object) collides are skipped. Without it the
-        stowed robot alone is checked.
+        stowed robot alone is checked. ``carry`` is also the first IK seed.
         """
         w = self.world
+        self.seed_postures = [] if carry is None else [np.asarray(carry, float)]
         rec = w.catalog.receptacle(receptacle_id)
         kind = w.kinds[w.catalog.object(pick.object_id).kind]
         if rec.center[2] > self.config.max_reach_height_m:
@@ -453,15 +559,23 @@ class GraspPlanner:
         else:
             with self.robot_only():
                 per_spot = [self._standoffs(rec, p)[: self.config.max_standoffs] for p in spots]
+        # Under a board, a placement whose slides in and out stop short of the shelf's
+        # edge (the arm planner must then thread the object in) is kept as a fallback
+        # while a few more tries look for one that clears the edge.
+        fallback, tries_left = None, PLACE_TRIES_AFTER_FALLBACK
         for p_WO, standoffs in zip(spots, per_spot, strict=True):
             for base in standoffs:
                 plan = self._try_place(pick, rec, cand, base, p_WO, lift)
-                if plan is not None:
+                if plan is not None and plan.slides_complete:
                     return plan
-                if self.ik_budget <= 0:
+                fallback = fallback or plan
+                tries_left -= fallback is not None
+                if self.ik_budget <= 0 or tries_left <= 0:
                     break
-            if self.ik_budget <= 0:
+            if self.ik_budget <= 0 or tries_left <= 0:
                 break
+        if fallback is not None:
+            return fallback
         raise GraspFailure(
             "no_ik", f"no collision-free placement of '{pick.object_id}' on '{rec.id}'"
         )
@@ -476,32 +590,103 @@ class GraspPlanner:
     def _try_place(self, pick, rec, cand, base, p_WO, lift) -> PlacePlan | None:
         """Place configurations; the planning world holds the object throughout."""
         w, m = self.world, self.model
+        level = not cand.is_top and rec.clearance is not None
         for yaw in self._place_yaws(cand, base):
             X_WO = RigidTransform(RollPitchYaw(0, 0, yaw), p_WO)
             X_WG = X_WO.multiply(cand.X_OG)
             if not within_reach(base, X_WG.translation()):
                 continue
-            approach_W = X_WG.rotation().col(0)
+            approach_W = np.array(X_WG.rotation().col(0))
             q_closed = m.with_gripper(m.with_base(m.ready, base), cand.closed_half_gap)
-            level = not cand.is_top and rec.clearance is not None
-            q_place = self._solve(X_WG, q_closed, self._seeds([m.ready]), w.is_free, level)
-            if q_place is None:
-                continue
-            X_pre = self._offset(X_WG, np.array([0.0, 0.0, lift]))
-            q_pre = self._solve(X_pre, q_closed, [q_place], self._close_to(q_place), level)
-            if q_pre is None or not self._edge_free(q_pre, q_place):
-                continue
-            # Release: fingers open, then back off along the approach axis.
-            q_open = m.with_gripper(q_place, cand.open_half_gap)
-            with w.released(X_WO), w.without_object(pick.object_id):
-                if not w.is_free(q_open):
-                    continue
-                X_back = self._offset(X_WG, -approach_W * self.config.approach_distance_m)
-                q_back = self._solve(X_back, q_open, [q_open], self._close_to(q_open), level)
-                if q_back is None or not self._edge_free(q_open, q_back):
-                    continue
-            return PlacePlan(rec.id, base, X_WO, q_pre, q_place, q_back)
+            seeds = self._seeds([*self.seed_postures, m.ready])
+            for q_place in self._solutions(X_WG, q_closed, seeds, w.is_free, level):
+                plan = self._release_from(pick, rec, cand, base, X_WO, X_WG, approach_W,
+                                          q_place, lift, level)
+                if plan is not None:
+                    return plan
         return None
+
+    def _release_from(
+        self, pick, rec, cand, base, X_WO, X_WG, approach_W, q_place, lift, level
+    ) -> PlacePlan | None:
+        """Pre-place above and retreat from the place configuration ``q_place``.
+
+        Under a shelf board (``level``) the object slides in from the front of the
+        shelf (``PlacePlan.insertion``) and the open hand backs out until its
+        fingertips are clear of the front edge.
+        """
+        w, m = self.world, self.model
+        X_pre = self._offset(X_WG, np.array([0.0, 0.0, lift]))
+        q_pre = self._solve_near(X_pre, q_place, q_place, level)
+        if q_pre is None or not self._edge_free(q_pre, q_place):
+            return None
+        back = -np.asarray(approach_W, float)
+        # Release: fingers open, then back off along the approach axis.
+        q_open = m.with_gripper(q_place, cand.open_half_gap)
+        retreat = self.config.approach_distance_m
+        if level:
+            out = depth_inside(rec, X_WG.translation(), back) + FINGERTIP_REACH_M
+            retreat = max(retreat, out + INSERT_MARGIN_M)
+        with w.released(X_WO), w.without_object(pick.object_id):
+            if not w.is_free(q_open):
+                return None
+            slid = self._slide_out(
+                X_WG, q_open, back, retreat, level, minimum=self.config.approach_distance_m
+            )
+        if slid is None:
+            return None
+        retreat_chain, complete = slid
+        insertion = None
+        if level:
+            kind = w.kinds[w.catalog.object(pick.object_id).kind]
+            out = depth_inside(rec, X_WO.translation(), back) + footprint_radius(kind)
+            chain, inserted = self._slide_out(X_pre, q_pre, back, out + INSERT_MARGIN_M, level, 0.0)
+            insertion = chain[::-1] if len(chain) else None
+            complete = complete and inserted
+        return PlacePlan(
+            rec.id, base, X_WO, q_pre, q_place, retreat_chain, insertion, slides_complete=complete
+        )
+
+    def _slide_out(
+        self, X_from: RigidTransform, q_from: np.ndarray, direction: np.ndarray,
+        distance: float, level: bool, minimum: float | None = None,
+    ) -> tuple[np.ndarray, bool] | None:
+        """Configurations moving the grasp frame up to ``distance`` along ``direction``
+        from ``X_from`` (at ``q_from``) in steps of at most SLIDE_STEP_M, each solved
+        near the one before and reached by a free straight joint motion.
+
+        The chain stops at the last step that works. Returns it (without ``q_from``)
+        and whether it went the whole distance; None if it falls short of ``minimum``
+        (default: all of ``distance``).
+        """
+        minimum = distance if minimum is None else minimum
+        steps = max(1, int(math.ceil(distance / SLIDE_STEP_M - 1e-9)))
+        chain = [q_from]
+        for k in range(1, steps + 1):
+            X = self._offset(X_from, direction * (distance * k / steps))
+            q = self._solve_near(X, q_from, chain[-1], level)
+            if q is None or not self._edge_free(chain[-1], q):
+                if distance * (k - 1) / steps < minimum - 1e-9:
+                    return None
+                return np.array(chain[1:]), False
+            chain.append(q)
+        return np.array(chain[1:]), True
+
+
+def footprint_radius(kind: ObjectKind) -> float:
+    """Radius of the circle around the object's footprint (m)."""
+    if kind.shape == "box":
+        return 0.5 * math.hypot(kind.size[0], kind.size[1])
+    return kind.size[0] / 2
+
+
+def depth_inside(rec: Receptacle, p_W: np.ndarray, outward: np.ndarray) -> float:
+    """How far ``p_W`` lies inside ``rec``'s edge in the horizontal direction ``outward``."""
+    c, s = math.cos(rec.yaw), math.sin(rec.yaw)
+    ex, ey = np.array([c, s]), np.array([-s, c])
+    half = abs(float(outward[:2] @ ex)) * rec.extent[0] / 2
+    half += abs(float(outward[:2] @ ey)) * rec.extent[1] / 2
+    return half - float((np.asarray(p_W[:2]) - np.array(rec.center[:2])) @ outward[:2])
 
 
 def upright_error(X_WO: RigidTransform) -> float:

@@ -59,6 +59,7 @@ class FetchIK:
         accept: Callable[[np.ndarray], bool] | None = None,
         nominal: np.ndarray | None = None,
         level_band: tuple[float, float] | None = None,
+        hold_torso: bool = False,
     ) -> np.ndarray | None:
         """A Fetch q placing the grasp frame at ``X_WG``, or None.
 
@@ -66,10 +67,11 @@ class FetchIK:
         is tried in turn and the first solution that ``accept`` takes is
         returned. ``level_band`` (dz_low, dz_high) keeps the wrist-flex joint
         within that band of the grasp frame's height: a level wrist reaching
-        in under a shelf board.
+        in under a shelf board. ``hold_torso`` keeps the torso at ``q_fixed``'s
+        height (it moves at only 0.1 m/s).
         """
         m = self.model
-        free = m.arm_torso
+        free = m.arm if hold_torso else m.arm_torso
         fixed = np.setdiff1d(np.arange(m.n), free)
         nominal = m.ready if nominal is None else nominal
         for seed in seeds:

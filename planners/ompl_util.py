@@ -11,7 +11,10 @@ OMPL facts this module relies on (OMPL 2.0.1, nanobind bindings):
   seed once per planning problem, from the scenario seed and the problem's
   key, so a plan depends only on (seed, problem), not on what the process
   planned before. ``tests/test_planners_ompl.py`` pins this down.
-* ``solve`` holds the GIL; validity checks are Python callbacks.
+* ``solve`` holds the GIL; validity checks are Python callbacks. A validity
+  function with a ``batch`` form (PlanningWorld.validity) gets a Python
+  ``MotionValidator`` that checks each edge in one parallel batch: about 2x
+  fewer seconds per check on 2 cores, and one callback per edge, not per state.
 """
 
 from __future__ import annotations
@@ -129,21 +132,23 @@ def plan_path(
     # OMPL checks edges at its resolution; a denser look (what the retimed
     # trajectory's dense check sees) can still find a grazing contact. Validate the
     # result at a quarter of the edge step and retry, each time twice as fine, with
-    # the next seed.
-    for attempt in range(3):
-        out = _solve_once(
-            lower,
-            upper,
-            is_valid,
-            start,
-            goals,
-            planner,
-            time_limit_s,
-            edge_step / 2**attempt,
-            seed + attempt,
-            name,
-            simplify,
+    # the next seed. A first solve that runs out of time is tried once more at the
+    # same resolution with another seed (another random tree often finds the
+    # narrow passage).
+    def solve(step: float, problem_seed: int) -> np.ndarray:
+        return _solve_once(
+            lower, upper, is_valid, start, goals, planner, time_limit_s, step,
+            problem_seed, name, simplify,
         )
+
+    for attempt in range(3):
+        step = edge_step / 2**attempt
+        try:
+            out = solve(step, seed + attempt)
+        except PlanningTimeout:
+            if attempt > 0:
+                raise
+            out = solve(step, seed + 3)
         if path_valid(out, is_valid, edge_step / 4):
             return out
     raise PlanningTimeout(name, time_limit_s, "paths found graze obstacles between checks")
@@ -172,6 +177,9 @@ def _solve_once(
     si.setup()
     extent = si.getMaximumExtent()
     si.setStateValidityCheckingResolution(min(0.5, edge_step / max(extent, 1e-9)))
+    if getattr(is_valid, "batch", None) is not None:
+        validator = BatchMotionValidator(si, dim, is_valid, edge_step)
+        si.setMotionValidator(validator)
     si.setup()
 
     s0 = si.allocState()
@@ -192,17 +200,61 @@ def _solve_once(
         raise PlanningTimeout(name, time_limit_s, str(status))
     path = pdef.getSolutionPath()
     if simplify:
+        # A couple of OMPL's cheap passes (vertex reduction, shortcuts between points
+        # inside edges), then a greedy vertex shortcut below; simplifyMax (B-spline
+        # smoothing until nothing improves) costs several times the checks of the
+        # solve itself and gave no shorter paths here.
         simplifier = og.PathSimplifier(si)
-        simplifier.simplifyMax(path)
+        for _ in range(2):
+            simplifier.reduceVertices(path)
+            simplifier.partialShortcutPath(path)
     out = np.array([[path.getState(k)[i] for i in range(dim)] for k in range(path.getStateCount())])
     out[0] = start
     # Snap the last row exactly onto the goal it reached.
     nearest = min(goals, key=lambda g: float(np.linalg.norm(g - out[-1])))
     out[-1] = nearest
-    return out
+    return shortcut(out, is_valid, edge_step) if simplify else out
+
+
+def shortcut(path: np.ndarray, is_valid: Callable[[np.ndarray], bool], step: float) -> np.ndarray:
+    """Greedy shortcut: from each kept waypoint jump to the farthest one a
+    collision-free straight edge (checked every ``step``) reaches."""
+    out = [path[0]]
+    i = 0
+    while i < len(path) - 1:
+        j = len(path) - 1
+        while j > i + 1 and not _edge_valid(path[i], path[j], is_valid, step):
+            j -= 1
+        out.append(path[j])
+        i = j
+    return np.array(out)
+
+
+class BatchMotionValidator(ob.MotionValidator):
+    """OMPL motion checks as one batched validity call per edge.
+
+    The edge from ``s1`` to ``s2`` is sampled every ``step`` (max-norm, the
+    space's units) and the samples after ``s1`` are checked with
+    ``is_valid.batch`` (parallel collision checks, see PlanningWorld.validity).
+    OMPL's own validator makes one Python call per state. The overload with a
+    last-valid-state output is never called by the planners OMPL's bindings expose
+    (tests/test_planners.py runs four with it); it is answered like the plain check.
+    """
+
+    def __init__(self, si, dim: int, is_valid: Callable[[np.ndarray], bool], step: float) -> None:
+        super().__init__(si)
+        self.dim = dim
+        self.is_valid = is_valid
+        self.step = step
+
+    def checkMotion(self, s1, s2, *last_valid) -> bool:  # noqa: N802 (OMPL's name)
+        a = np.array([s1[i] for i in range(self.dim)])
+        b = np.array([s2[i] for i in range(self.dim)])
+        return _edge_valid(a, b, self.is_valid, self.step)
 
 
 BATCH = 64  # configurations per parallel batch in all_valid
+COARSE_FIRST = 8  # edge samples checked before the rest
 
 
 def all_valid(samples: np.ndarray, is_valid: Callable[[np.ndarray], bool]) -> bool:
@@ -220,8 +272,15 @@ def all_valid(samples: np.ndarray, is_valid: Callable[[np.ndarray], bool]) -> bo
 def _edge_valid(
     a: np.ndarray, b: np.ndarray, is_valid: Callable[[np.ndarray], bool], step: float
 ) -> bool:
+    """Samples every ``step`` after ``a`` up to ``b`` valid; COARSE_FIRST of them, spread
+    along the edge, are checked first (a collision usually shows there, at less cost)."""
     n = max(1, int(np.ceil(np.max(np.abs(b - a)) / step)))
-    return all_valid(a + np.outer(np.arange(1, n + 1) / n, b - a), is_valid)
+    samples = a + np.outer(np.arange(1, n + 1) / n, b - a)
+    if n <= COARSE_FIRST:
+        return all_valid(samples, is_valid)
+    coarse = np.zeros(n, bool)
+    coarse[np.linspace(0, n - 1, COARSE_FIRST).round().astype(int)] = True
+    return all_valid(samples[coarse], is_valid) and all_valid(samples[~coarse], is_valid)
 
 
 def path_valid(path: np.ndarray, is_valid: Callable[[np.ndarray], bool], step: float) -> bool:

@@ -17,8 +17,8 @@ from planners.retime import sample_trajectory
 
 SEED = 20260613
 
-# (scene, object, target): the low (0.35 m), middle and top shelf levels, cross-room
-# transports.
+# (scene, object, target): picks from the low (0.35 m), middle and top shelf levels,
+# placements onto shelves, cross-room transports.
 TABLE = {
     "apartment": [
         ("red_mug", "dining_table"),  # the users' canonical goal
@@ -31,11 +31,13 @@ TABLE = {
         ("red_mug", "sofa"),  # kitchen -> living room
         ("cracker_box", "coffee_table"),
         ("tea_box", "bathroom_counter"),  # from the pantry's top shelf, cross-room
+        ("green_book", "office_shelf_low"),  # ONTO a low shelf: slid in under the board
     ],
     "cottage": [
         ("gray_socks", "bread_counter"),  # bedroom -> kitchen
         ("white_bowl", "kitchen_table"),
         ("tv_remote", "kitchen_table"),  # living room -> kitchen
+        ("bleach_cleanser", "bookshelf_middle"),  # a 0.25 m bottle onto a shelf: side grasp
     ],
 }
 UNREACHABLE = [("old_teddy_bear", "dining_table"), ("model_car", "dining_table")]
@@ -78,6 +80,12 @@ def test_table_covers_the_low_and_top_shelf_levels():
             if rec.clearance is not None:
                 heights.add(round(rec.center[2], 2))
     assert min(heights) <= 0.4 and max(heights) >= 1.1
+
+
+def test_table_places_onto_shelves_under_a_board():
+    targets = [load_scene(s).receptacle(r) for s, goals in TABLE.items() for _, r in goals]
+    shelves = [r for r in targets if r.clearance is not None]
+    assert len(shelves) >= 2 and min(r.center[2] for r in shelves) <= 0.4
 
 
 @pytest.mark.parametrize("scene", list(TABLE))

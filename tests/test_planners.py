@@ -7,13 +7,21 @@ import pytest
 from pydrake.math import RigidTransform
 
 from pact_drake.catalog import load_object_kinds, load_scene
-from planners.arm import ArmPlanner, shortcut
+from planners.arm import ArmPlanner
 from planners.base import BasePlanner, base_limits, respread_yaw
 from planners.collision import PlanningWorld
 from planners.config import PlanningConfig
 from planners.fetch_model import load_fetch_model
-from planners.grasp import GraspFailure, GraspPlanner, free_sides
-from planners.ompl_util import PlanningTimeout, plan_path, planner_class
+from planners.grasp import (
+    FINGERTIP_REACH_M,
+    SLIDE_STEP_M,
+    GraspFailure,
+    GraspPlanner,
+    depth_inside,
+    footprint_radius,
+    free_sides,
+)
+from planners.ompl_util import PlanningTimeout, plan_path, planner_class, shortcut
 from planners.retime import limit_ratios, sample_trajectory
 
 M = load_fetch_model()
@@ -232,3 +240,76 @@ def test_shortcut_drops_needless_waypoints_but_keeps_clear_of_obstacles():
     for a, b in zip(short[:-1], short[1:], strict=True):
         for t in np.linspace(0.0, 1.0, 200):
             assert valid(a + (b - a) * t)
+
+
+def test_batched_validity_checks_whole_edges_and_finds_a_clear_path():
+    # Same ring problem, but the validity function offers a batch form (as
+    # PlanningWorld.validity does): OMPL's motion checks then come as whole edges.
+    def single(q):
+        return abs(q[1]) > 0.2 or abs(q[0]) > 0.8
+
+    batches = []
+
+    def batch(X):
+        batches.append(len(X))
+        return np.array([single(x) for x in X])
+
+    single.batch = batch
+    for planner in ("RRTConnect", "RRT", "KPIECE1", "BITstar"):
+        batches.clear()
+        path = plan_path(
+            lower=np.full(2, -1.0), upper=np.full(2, 1.0), is_valid=single,
+            start=np.array([-0.9, 0.0]), goals=[np.array([0.0, 0.5])], planner=planner,
+            time_limit_s=1.0, edge_step=0.01, seed=3, name="ring, batched",
+        )
+        assert len(batches) > 10 and max(batches) > 1, planner
+        np.testing.assert_array_equal(path[-1], [0.0, 0.5])
+        for a, b in zip(path[:-1], path[1:], strict=True):  # clear at a quarter edge step
+            n = int(np.ceil(np.max(np.abs(b - a)) / 0.0025))
+            for t in np.linspace(0.0, 1.0, n + 1):
+                assert single(a + (b - a) * t), planner
+
+
+def _grasp_frame_depth(planner, q, rec, outward):
+    """How far the grasp frame at q lies inside rec's edge along ``outward``."""
+    return depth_inside(rec, planner.ik.X_WG(q).translation(), outward)
+
+
+def test_shelf_pick_comes_in_and_slides_out_past_the_front_edge(world):
+    planner = GraspPlanner(world, CFG, np.random.default_rng(0))
+    pick = planner.plan_pick("red_book")  # bookshelf_low: under a board
+    shelf = world.catalog.receptacle("bookshelf_low")
+    X_WG = pick.X_WO.multiply(pick.candidate.X_OG)
+    out = -np.array(X_WG.rotation().col(0))  # back along the approach
+    assert _grasp_frame_depth(planner, pick.q_pregrasp, shelf, out) + FINGERTIP_REACH_M < 0
+    # The lifted book slides out along the approach axis as far as the arm reaches
+    # from this standoff (the arm planner takes it from there).
+    assert pick.extraction is not None
+    X_WO_out = planner.ik.X_WG(pick.extraction[-1]).multiply(pick.X_GO)
+    slid = depth_inside(shelf, pick.X_WO.translation(), out)
+    slid -= depth_inside(shelf, X_WO_out.translation(), out)
+    assert slid >= SLIDE_STEP_M - 0.01
+    with world.holding("red_book", pick.X_GO):
+        steps = np.vstack([pick.q_lift, pick.extraction])
+        assert all(planner._edge_free(a, b) for a, b in zip(steps[:-1], steps[1:], strict=True))
+
+
+def test_shelf_place_slides_a_tall_object_in_from_outside(world):
+    # The water bottle (0.22 m) stands on the dining table; the low shelf has 0.38 m
+    # of clearance: no top grasp fits under its board, so the pick takes a side grasp
+    # even where a top grasp would come first.
+    planner = GraspPlanner(world, CFG, np.random.default_rng(0))
+    shelf = world.catalog.receptacle("bookshelf_low")
+    pick = planner.plan_pick("water_bottle", target=shelf)
+    assert not pick.candidate.is_top
+    with world.holding("water_bottle", pick.X_GO):
+        place = planner.plan_place(pick, shelf.id)
+        assert place.insertion is not None and place.slides_complete
+        X_WG = place.X_WO.multiply(pick.candidate.X_OG)
+        out = -np.array(X_WG.rotation().col(0))  # back along the approach
+        X_WO_in = planner.ik.X_WG(place.insertion[0]).multiply(pick.X_GO)
+        radius = footprint_radius(world.kinds["water_bottle"])
+        assert depth_inside(shelf, X_WO_in.translation(), out) + radius < 0
+        steps = np.vstack([place.insertion, place.q_preplace])
+        assert all(planner._edge_free(a, b) for a, b in zip(steps[:-1], steps[1:], strict=True))
+    assert _grasp_frame_depth(planner, place.q_retreat, shelf, out) + FINGERTIP_REACH_M < 0
