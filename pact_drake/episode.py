@@ -486,8 +486,9 @@ class Episode:
                 GoalOutcome(goal=g, success=False, reason="exception") for g in assistance.goals))
         for g in outcome.goals:
             if not g.success:
+                detail = f" ({g.message})" if g.message else ""
                 errors.append(f"goal {g.goal.kind} {g.goal.object_id} -> {g.goal.receptacle}: "
-                              f"{g.reason}")
+                              f"{g.reason}{detail}")
         self._sync_catalog_from_station(self._object_positions())
         return outcome
 

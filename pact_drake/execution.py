@@ -553,7 +553,9 @@ class AssistanceExecutor:
         except (KeyError, RuntimeError):
             pass
         self.last_failure = message
-        return GoalOutcome(goal, False, reason, p, rpy, wall_time_s=time.perf_counter() - started)
+        return GoalOutcome(
+            goal, False, reason, p, rpy, wall_time_s=time.perf_counter() - started, message=message
+        )
 
 
 def _stable_hash(text: str) -> int:

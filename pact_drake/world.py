@@ -338,6 +338,7 @@ class GoalOutcome:
     plan_time_s: float = 0.0
     trajectory_duration_s: float = 0.0
     wall_time_s: float = 0.0
+    message: str = ""  # what failed, when it failed in planning (names the motion or pose)
 
 
 @dataclass(frozen=True)
