@@ -17,7 +17,8 @@ height + 0.12 m gripper headroom (SceneRules); the target surface must be wider
 than the object's footprint circle plus the edge margins.
 Each fidelity runs the same goals; success is reported on these goals.
 Prints success rate and the median / p95 of base and arm planning, IK,
-TOPP-RA, trajectory duration, the physics real-time factor and wall time per goal.
+TOPP-RA, trajectory duration, the physics real-time factor and wall time per goal,
+and the planning world's collision checks per second.
 """
 
 from __future__ import annotations
@@ -154,6 +155,8 @@ def run(fidelity: str, goals, seed: int) -> dict[str, list[float]]:
                 if fidelity == "physics" and t.get("execute_s"):
                     stats["rtf"].append(out.trajectory_duration_s / t["execute_s"])
             bar.update(1)
+        stats["collision_checks"].append(executor.world.num_checks)
+        stats["collision_check_s"].append(executor.world.check_time_s)
     bar.close()
     return stats
 
@@ -192,6 +195,11 @@ def main() -> None:
             else:
                 line += f"{pct(vals, 50):18.3f}{pct(vals, 95):16.3f}"
         print(line)
+    for f in fidelities:
+        checks = sum(results[f]["collision_checks"])
+        seconds = sum(results[f]["collision_check_s"])
+        print(f"{f}: {checks} collision checks in {seconds:.1f} s, {checks / seconds:.0f} per"
+              " second (batched ones in parallel on all cores)")
     for f in fidelities:
         for failure in results[f].get("failures", []):
             print(f"  {f} failure: {failure}")
