@@ -34,7 +34,7 @@ from pact_drake.catalog import is_reachable_receptacle, list_scenes, load_object
 from pact_drake.execution import AssistanceExecutor, build_assistance_station
 from pact_drake.scenario import load_scenario
 from pact_drake.world import Goal
-from planners.grasp import free_sides
+from planners.grasp import footprint_radius, free_sides
 from planners.grasp_geometry import grasp_candidates
 
 PLACE_MARGIN = 0.05  # PlanningConfig.place_edge_margin_m
@@ -73,10 +73,7 @@ def feasible_target(cat, rec, kind) -> bool:
     """The object can be set down on ``rec`` (see the module docstring)."""
     if not _is_table_height(rec):
         return False
-    radius = 0.5 * float(np.hypot(kind.size[0], kind.size[1]))
-    if kind.shape != "box":
-        radius = kind.size[0] / 2
-    if min(rec.extent) < 2 * (radius + PLACE_MARGIN):
+    if min(rec.extent) < 2 * (footprint_radius(kind) + PLACE_MARGIN):
         return False
     if rec.clearance is None:
         return True

@@ -309,7 +309,7 @@ class AssistanceExecutor:
             t0 = time.perf_counter()
             ik0 = grasp.ik.solve_time_s
             target = self.station.catalog.receptacle(goal.receptacle)
-            arriving = None if self._is_stowed(q) else q  # the stow is a poor IK seed
+            arriving = None if self.model.is_stowed(q) else q  # the stow is a poor IK seed
             pick = grasp.plan_pick(goal.object_id, target=target, arriving=arriving)
             timings["ik_s"] += grasp.ik.solve_time_s - ik0
             timings["pick_search_s"] = time.perf_counter() - t0
@@ -319,7 +319,7 @@ class AssistanceExecutor:
             # The torso rises on the way to the height it needs at the receptacle.
             torso_to = max(float(pick.q_pregrasp[m.torso[0]]), UNTUCK_TORSO)
             nav = None
-            if not self._is_stowed(q):
+            if not self.model.is_stowed(q):
                 try:
                     nav = base.plan(q, pick.base, f"{key}/navigate", torso_to)
                 except (PlanningTimeout, InvalidEndpoint, RetimeError):
@@ -391,10 +391,6 @@ class AssistanceExecutor:
             self._sync_world()
         return GoalPlan(goal, pick, place, segments, timings)
 
-    def _is_stowed(self, q: np.ndarray) -> bool:
-        m = self.model
-        return bool(np.max(np.abs(q[m.arm] - m.stow[m.arm])) < 1e-3)
-
     def _stow_here(self, q: np.ndarray) -> np.ndarray:
         """The stow posture at ``q``'s base, gripper closed, torso at least at the
         untuck height (the tuck chain raises it there anyway; the torso is slow),
@@ -412,7 +408,7 @@ class AssistanceExecutor:
         st, m = self.station, self.model
         self._sync_world()
         q = st.fetch_positions()
-        if self._is_stowed(q) and np.max(np.abs(q[m.gripper])) <= 1e-3:
+        if self.model.is_stowed(q) and np.max(np.abs(q[m.gripper])) <= 1e-3:
             return 0.0
         try:
             plan = ArmPlanner(self.world, self.config, self.seed).plan(

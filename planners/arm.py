@@ -80,10 +80,6 @@ class ArmPlanner:
             rows.append(q.copy())
         return np.array(rows)
 
-    def _is_stowed(self, q: np.ndarray) -> bool:
-        idx = self.model.arm_torso[1:]
-        return bool(np.max(np.abs(np.asarray(q)[idx] - self.model.stow[idx])) < 1e-3)
-
     def plan(self, q_start: np.ndarray, q_goals: list[np.ndarray], name: str) -> ArmPlan:
         """Arm path from ``q_start`` to one of ``q_goals`` (full Fetch q's).
 
@@ -105,11 +101,11 @@ class ArmPlanner:
         idx = self.model.arm_torso
         valid = self.validity(q_start)
         prefix = suffix = None
-        if self._is_stowed(q_start):
+        if self.model.is_stowed(q_start):
             chain = self.untuck_chain(q_start)
             if path_valid(chain, valid, step / 4):
                 prefix = chain
-        if len(q_goals) == 1 and self._is_stowed(q_goals[0]):
+        if len(q_goals) == 1 and self.model.is_stowed(q_goals[0]):
             chain = self.untuck_chain(q_goals[0])[::-1]
             if path_valid(chain, valid, step / 4):
                 suffix = chain

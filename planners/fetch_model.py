@@ -54,6 +54,10 @@ class FetchModel:
         out[self.arm_torso] = arm_torso
         return out
 
+    def is_stowed(self, q: np.ndarray) -> bool:
+        """The seven arm joints of ``q`` are in the stow posture (the torso may be anywhere)."""
+        return bool(np.max(np.abs(np.asarray(q)[self.arm] - self.stow[self.arm])) < 1e-3)
+
 
 @lru_cache(maxsize=1)
 def load_fetch_model() -> FetchModel:
