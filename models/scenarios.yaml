@@ -1,6 +1,8 @@
 # Named pact-drake scenarios (pact_drake.scenario.Scenario). Each entry is a full
-# scenario; fields left out keep the dataclass defaults. `<<: *name` extends another.
-# Override any field on the command line: `pact-drake run quick episode.days=3`.
+# scenario; fields left out keep the dataclass defaults. `<<: *name` extends another,
+# merging deeply: a section given here changes only the fields it names.
+# Override any field on the command line:
+#   pact-drake run --scenario quick --set episode.days=3
 
 default: &default
   random_seed: 0

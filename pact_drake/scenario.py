@@ -1,8 +1,11 @@
 """The typed Scenario: one documented dataclass per component, loaded from YAML.
 
 Named scenarios live in ``models/scenarios.yaml`` (a mapping name -> scenario; YAML
-anchors and ``<<:`` merge keys let one scenario extend another). Any field can be
-overridden from the command line with ``section.field=value``::
+anchors and ``<<:`` merge keys let one scenario extend another). Merge keys merge
+deeply here: ``<<: *default`` then ``episode: {days: 3}`` changes ``episode.days``
+and keeps every other ``episode`` field of ``default`` (plain YAML would replace the
+whole ``episode`` mapping). Any field can be overridden from the command line with
+``section.field=value``::
 
     scenario = load_scenario("quick", ["episode.days=3", "station.scene=loft"])
 
@@ -17,6 +20,7 @@ No Drake import: the scenario is plain data.
 
 from __future__ import annotations
 
+import copy
 import dataclasses
 import types
 import typing
@@ -105,10 +109,14 @@ class EpisodeConfig:
         days: simulated days.
         steps_per_day: hourly steps per day (12: 9 am to 8 pm).
         collaboration: 1 (pick-and-place) or 2 (free-form).
-        setting: same_person_same_scene, same_person_diff_scene, diff_person_same_scene.
+        setting: protocol setting: ``same_person_same_scene``, ``same_person_diff_scenes``,
+            ``diff_people_same_scene`` or ``diff_people_diff_scenes``
+            (:data:`pact_drake.run.protocol.SETTING_NAMES`).
         person: profile id of the simulated person (``person_01``) or a profile YAML file.
-        method: ask method (ASK-RL, No-Ask, ASK-L2D, ZeroShot, ...).
-        fidelity: ``physics`` (simulate execution) or ``kinematic`` (same plans, no contact).
+        method: a method of ``pact-drake benchmark --list`` (ASK-RL, No-Ask, ASK-L2D,
+            ASK-ZeroShot, ...).
+        fidelity: ``physics`` (simulate execution), ``kinematic`` (the same plans, no
+            contact) or ``none`` (nothing executed, no Drake).
         ask_budget: questions allowed per day.
         c_ask: cost of asking one question.
         c_err: cost of an error.
@@ -269,13 +277,56 @@ def scenarios_file() -> Path:
     return model_path("scenarios.yaml")
 
 
+def deep_merge(base: Any, over: Any) -> Any:
+    """``over`` laid onto ``base``: mappings merge key by key, anything else replaces."""
+    if not (isinstance(base, dict) and isinstance(over, dict)):
+        return copy.deepcopy(over)
+    out = copy.deepcopy(base)
+    for key, value in over.items():
+        out[key] = deep_merge(out[key], value) if key in out else copy.deepcopy(value)
+    return out
+
+
+class _DeepMergeLoader(yaml.SafeLoader):
+    """A safe YAML loader whose ``<<:`` merge keys merge nested mappings too."""
+
+
+def _deep_merge_mapping(loader: _DeepMergeLoader, node: yaml.MappingNode) -> dict:
+    merged: dict = {}
+    own: dict = {}
+    for key_node, value_node in node.value:
+        if key_node.tag == "tag:yaml.org,2002:merge":
+            bases = value_node.value if isinstance(value_node, yaml.SequenceNode) else [
+                value_node]
+            # YAML: of several bases the first wins, so lay them on in reverse order
+            for base_node in reversed(bases):
+                if not isinstance(base_node, yaml.MappingNode):
+                    raise yaml.constructor.ConstructorError(
+                        "while constructing a mapping", node.start_mark,
+                        "a '<<' merge key needs a mapping (or a list of them)",
+                        base_node.start_mark)
+                merged = deep_merge(merged, loader.construct_object(base_node, deep=True))
+            continue
+        key = loader.construct_object(key_node, deep=True)
+        own[key] = loader.construct_object(value_node, deep=True)
+    return deep_merge(merged, own)
+
+
+_DeepMergeLoader.add_constructor("tag:yaml.org,2002:map", _deep_merge_mapping)
+
+
+def load_yaml_text(text: str) -> Any:
+    """YAML text as data, ``<<:`` merging nested mappings (see the module docstring)."""
+    return yaml.load(text, Loader=_DeepMergeLoader)  # a SafeLoader subclass
+
+
 def _read_yaml(path: Path) -> Any:
     try:
         text = path.read_text(encoding="utf-8")
     except OSError as exc:
         raise ScenarioError(str(path), "", f"cannot read the file: {exc}") from exc
     try:
-        return yaml.safe_load(text)
+        return load_yaml_text(text)
     except yaml.YAMLError as exc:
         raise ScenarioError(str(path), "", f"malformed YAML: {exc}") from exc
 

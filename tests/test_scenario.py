@@ -120,3 +120,61 @@ def test_derived_rngs_are_reproducible_and_independent():
     assert 0 <= derive_seed(5, "ompl") < 2**31
     with pytest.raises(ValueError):
         derive_rng(-1)
+
+
+MERGE_YAML = """
+base: &base
+  random_seed: 3
+  station: {scene: loft, time_step: 0.005}
+  episode: {days: 4, ask_budget: 7, person: person_03, method: No-Ask}
+  planning: {arm_time_limit_s: 2.5, base_time_limit_s: 1.5}
+child:
+  <<: *base
+  episode: {days: 2}
+  planning: {arm_time_limit_s: 9.0}
+grandchild: &grand
+  <<: *base
+  station: {scene: studio}
+two_bases:
+  <<: [*grand, {episode: {days: 9, c_ask: 0.7}}]
+  episode: {steps_per_day: 3}
+"""
+
+
+def test_named_scenarios_merge_deeply(tmp_path):
+    path = tmp_path / "merge.yaml"
+    path.write_text(MERGE_YAML)
+    child = load_scenario(f"{path}:child")
+    # the overridden fields change; their siblings keep the base's values, not the defaults
+    assert child.episode.days == 2
+    assert (child.episode.ask_budget, child.episode.person, child.episode.method) == (
+        7, "person_03", "No-Ask")
+    assert child.planning.arm_time_limit_s == 9.0 and child.planning.base_time_limit_s == 1.5
+    assert child.station.scene == "loft" and child.station.time_step == 0.005
+    assert child.random_seed == 3
+    grand = load_scenario(f"{path}:grandchild")
+    assert grand.station.scene == "studio" and grand.station.time_step == 0.005
+    assert grand.episode.days == 4
+    # several bases: the first one wins, the scenario's own keys win over all
+    two = load_scenario(f"{path}:two_bases")
+    assert two.episode.days == 4 and two.episode.c_ask == 0.7
+    assert two.episode.steps_per_day == 3 and two.station.scene == "studio"
+    # the base itself is not changed by its children (aliases are copied)
+    assert load_scenario(f"{path}:base").episode.days == 4
+
+
+def test_shipped_named_scenarios_keep_defaults_sections(tmp_path):
+    """Every named scenario's sections hold default's values where they say nothing."""
+    default = load_scenario("default")
+    for name in list_scenarios():
+        s = load_scenario(name)
+        assert s.episode.ask_budget == default.episode.ask_budget, name
+        assert s.station.contact_model == default.station.contact_model, name
+    assert load_scenario("kinematic_sweep").episode.person == default.episode.person
+
+
+def test_a_merge_key_needs_a_mapping(tmp_path):
+    path = tmp_path / "bad.yaml"
+    path.write_text("a: &a 3\nb:\n  <<: *a\n")
+    with pytest.raises(ScenarioError, match="(?s)malformed YAML.*merge key"):
+        load_scenario(f"{path}:b")
