@@ -15,6 +15,15 @@ Datasets come from :meth:`AskEnv.from_records` (what the robot recorded) or
 :func:`synthetic_contexts`: the need probability is a logistic function of
 low top score, small margin, high entropy, free-form collaboration and no task
 text).
+
+Importing this module registers the environment as ``pact_drake/Ask-v0``
+(:data:`ENV_ID`; keyword arguments go to :func:`make_ask_env`)::
+
+    import gymnasium as gym
+    import reasoning.ask_env  # noqa: F401  (registers pact_drake/Ask-v0)
+
+    env = gym.make("pact_drake/Ask-v0", seed=0, c_ask=0.3)
+    # or, importing it on the way: gym.make("reasoning.ask_env:pact_drake/Ask-v0")
 """
 
 from __future__ import annotations
@@ -229,3 +238,26 @@ class AskEnv(gym.Env):
     @property
     def feature_dim(self) -> int:
         return FEATURE_DIM
+
+
+ENV_ID = "pact_drake/Ask-v0"
+
+
+def make_ask_env(
+    decisions: Sequence[tuple[np.ndarray, bool]] | None = None,
+    *,
+    seed: int = 0,
+    n: int = 600,
+    c_ask: float = 0.3,
+    episode_length: int = 12,
+    cfg: SyntheticConfig | None = None,
+) -> AskEnv:
+    """The entry point of :data:`ENV_ID`: recorded ``decisions`` or, without them,
+    ``n`` synthetic decisions drawn with ``seed``."""
+    if decisions is None:
+        return AskEnv.synthetic(seed, n, c_ask=c_ask, episode_length=episode_length, cfg=cfg)
+    return AskEnv(decisions, c_ask=c_ask, episode_length=episode_length)
+
+
+if ENV_ID not in gym.registry:
+    gym.register(id=ENV_ID, entry_point="reasoning.ask_env:make_ask_env")
