@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import functools
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 import yaml
@@ -43,6 +44,18 @@ class JointSpec:
     effort: float
 
 
+@dataclass(frozen=True)
+class DriveSpec:
+    """The differential-drive base: wheel separation and radius (m), the ground speed
+    (m/s) and acceleration (m/s^2) limits of either wheel, the longest reverse drive (m)."""
+
+    wheel_separation: float
+    wheel_radius: float
+    max_wheel_speed: float
+    max_wheel_accel: float
+    max_reverse: float
+
+
 @dataclass(frozen=True, eq=False)
 class FetchSpec:
     """Joint table, joint groups and named configurations of the Fetch.
@@ -50,12 +63,14 @@ class FetchSpec:
     Index arrays (``base``, ``torso``, ``arm``, ``arm_torso``, ``head``,
     ``gripper``) select entries of a Fetch position vector; ``lower``,
     ``upper`` and ``velocity`` are per-joint arrays in the same order;
-    ``stow`` and ``ready`` are the named configurations with the base at 0.
+    ``stow`` and ``ready`` are the named configurations with the base at 0;
+    ``drive`` is the differential-drive base's wheel data.
     """
 
     joints: tuple[JointSpec, ...]
     groups: dict[str, tuple[str, ...]]
     configurations: dict[str, dict[str, float]]
+    drive: DriveSpec
     names: tuple[str, ...] = field(init=False)
     lower: np.ndarray = field(init=False)
     upper: np.ndarray = field(init=False)
@@ -149,7 +164,24 @@ def load_fetch_spec() -> FetchSpec:
                                 for k, v in j.items()}) for j in data["joints"])
     groups = {k: tuple(v) for k, v in data["groups"].items()}
     configs = {k: {j: float(x) for j, x in v.items()} for k, v in data["configurations"].items()}
-    return FetchSpec(joints=joints, groups=groups, configurations=configs)
+    return FetchSpec(joints=joints, groups=groups, configurations=configs,
+                     drive=_drive_spec(data.get("drive"), path))
+
+
+def _drive_spec(data: object, path: Path) -> DriveSpec:
+    """The ``drive`` section of fetch.yaml: every field present and positive."""
+    fields = DriveSpec.__dataclass_fields__
+    if not isinstance(data, dict):
+        raise ValueError(f"{path}: 'drive' must be a mapping with {', '.join(fields)}")
+    unknown = sorted(set(data) - set(fields))
+    missing = [f for f in fields if f not in data]
+    if unknown or missing:
+        raise ValueError(f"{path}: 'drive' has unknown fields {unknown} / misses {missing}")
+    values = {k: float(data[k]) for k in fields}
+    bad = [k for k, v in values.items() if not v > 0.0]
+    if bad:
+        raise ValueError(f"{path}: 'drive.{bad[0]}' must be > 0, got {values[bad[0]]}")
+    return DriveSpec(**values)
 
 
 def fetch_urdf_path() -> str:

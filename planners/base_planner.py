@@ -1,19 +1,23 @@
-"""Base navigation: OMPL plans (x, y, yaw) around furniture, walls and the person.
+"""Base navigation for a differential drive: OMPL finds a route, turns and drives follow it.
 
-The state space is RealVector(3) over the scene's floor plan and a yaw window
-around the start and goal (the base_theta joint is unbounded, so yaw needs no
-wrapping; the goal yaw is unwrapped to within pi of the start). The arm keeps
-a fixed posture (stowed, or the carry posture with the held object) and is
-part of every check. Paths are simplified by OMPL's PathSimplifier; the yaw of
-the intermediate waypoints (sampled at random by the planner, so it wanders)
-is then re-spread linearly along the path's planar length, so the base turns
-steadily from its start heading to the goal heading while it drives. The torso
-may move to a new height during the drive (``torso_to``): it is slow (0.1 m/s),
-and raising it on the way saves that time at the receptacle. TOPP-RA times the
-path with the planar speed and acceleration limited as a 2-D norm
-(retime's ``planar``). Each variant (re-spread yaw with the torso moving,
-re-spread yaw, the planner's own yaw) must pass the dense collision check of
-its timed trajectory; the first that does is returned.
+OMPL plans (x, y, yaw) over the scene's floor plan and a yaw window around the
+start and goal (the base_theta joint is unbounded, so yaw needs no wrapping;
+the goal yaw is unwrapped to within pi of the start), with the arm in a fixed
+posture (stowed, or the carry posture with the held object) in every check.
+That path's planar waypoints are the route; the Fetch, a differential drive,
+follows it turn-drive-turn (planners/diff_drive.py): it turns in place to face
+each leg, drives it straight (backwards for short legs where that is quicker),
+and turns to the goal heading at the end. Every turn and drive is checked at the
+density of the timed trajectory's dense check at top speed (``check_step_s``
+times the speed or yaw-rate limit); a turn blocked one way may go the long way
+round. When no choice along the route passes, the base backs straight out of
+its start pose and drives straight into its goal pose (``ANCHOR_M``), with a
+route planned between those two poses. The motion is timed rest to rest piece
+by piece under the wheel limits (``DriveLimits``), so the trajectory is exactly
+the checked polyline and never moves sideways. The torso may move to a new
+height during the drive (``torso_to``), at its own pace (0.1 m/s): that
+trajectory gets its own dense check, and without it the torso stays put.
+See docs/base_motion.md.
 """
 
 from __future__ import annotations
@@ -27,14 +31,25 @@ import numpy as np
 from pact_drake.fetch import FetchSpec, load_fetch_spec
 from planners.collision import PlanningWorld
 from planners.config import PlanningConfig
-from planners.ompl_util import PlanningTimeout, plan_path, problem_seed
-from planners.retime import RetimeError, RetimeResult, retime_path
+from planners.diff_drive import DriveLimits, add_torso, time_profile, turn_drive_turn
+from planners.ompl_util import (
+    COARSE_FIRST,
+    InvalidEndpoint,
+    PlanningTimeout,
+    all_valid,
+    plan_path,
+    problem_seed,
+)
+from planners.retime import RetimeError, RetimeResult, sample_trajectory
+
+ANCHOR_M = 0.4  # straight back out of the start pose / straight into the goal pose
 
 
 @dataclass
 class BasePlan:
     """A timed base motion; ``indices`` are the Fetch joints its path and trajectory move
-    (the base's x, y, yaw, and the torso when it moved during the drive)."""
+    (the base's x, y, yaw, and the torso when it moved during the drive). ``path`` is
+    the turn-drive-turn polyline (one row per pose reached at rest)."""
 
     path: np.ndarray  # (n, len(indices))
     timed: RetimeResult
@@ -46,43 +61,29 @@ def unwrap_goal_yaw(start_yaw: float, goal_yaw: float) -> float:
     return start_yaw + (goal_yaw - start_yaw + math.pi) % (2 * math.pi) - math.pi
 
 
+def drive_limits(config: PlanningConfig, model: FetchSpec | None = None) -> DriveLimits:
+    """The planning config's base limits, tightened to the Fetch's wheel limits."""
+    m = model or load_fetch_spec()
+    return DriveLimits.of(m.drive, config.max_base_speed, config.max_base_accel,
+                          config.max_base_yaw_rate,
+                          config.max_base_yaw_rate * config.accel_scale)
+
+
 def base_limits(config: PlanningConfig) -> tuple[np.ndarray, np.ndarray]:
-    """Per-axis (x, y, yaw) velocity and acceleration limits for TOPP-RA."""
-    v = np.array([config.max_base_speed] * 2 + [config.max_base_yaw_rate])
-    a = np.array(
-        [config.max_base_accel] * 2 + [config.max_base_yaw_rate * config.accel_scale]
-    )
-    return v, a
+    """Per-axis (x, y, yaw) velocity and acceleration limits (x and y as a 2-D norm)."""
+    limits = drive_limits(config)
+    return limits.vel(), limits.acc()
 
 
-def _arc_fractions(points: np.ndarray) -> np.ndarray | None:
-    """Cumulative polyline length at each point, as a fraction of the total (None if ~0)."""
-    steps = np.linalg.norm(np.diff(points, axis=0), axis=1)
-    total = float(steps.sum())
-    if total < 1e-6:
-        return None
-    return np.concatenate([[0.0], np.cumsum(steps)]) / total
-
-
-def respread_yaw(path: np.ndarray) -> np.ndarray:
-    """The path with its intermediate yaws linear in planar arc length, start to goal.
-
-    A path with no planar length (a turn in place) is returned unchanged.
-    """
-    s = _arc_fractions(path[:, :2])
-    if s is None or len(path) < 3:
-        return path.copy()
-    out = path.copy()
-    out[:, 2] = path[0, 2] + (path[-1, 2] - path[0, 2]) * s
-    return out
-
-
-def with_torso(path: np.ndarray, torso_from: float, torso_to: float) -> np.ndarray:
-    """Append a torso column moving linearly along the path's (x, y, yaw) length."""
-    s = _arc_fractions(path)
-    if s is None:
-        s = np.linspace(0.0, 1.0, len(path))
-    return np.column_stack([path, torso_from + (torso_to - torso_from) * s])
+def _samples_valid(a: np.ndarray, b: np.ndarray, valid, step: float) -> bool:
+    """Poses from ``a`` (excluded) to ``b`` at most ``step`` apart, a spread few first."""
+    n = max(1, int(math.ceil(float(np.linalg.norm(b - a)) / step)))
+    samples = a + np.outer(np.arange(1, n + 1) / n, b - a)
+    if n <= COARSE_FIRST:
+        return all_valid(samples, valid)
+    coarse = np.zeros(n, bool)
+    coarse[np.linspace(0, n - 1, COARSE_FIRST).round().astype(int)] = True
+    return all_valid(samples[coarse], valid) and all_valid(samples[~coarse], valid)
 
 
 class BasePlanner:
@@ -91,6 +92,7 @@ class BasePlanner:
         self.config = config
         self.seed = seed
         self.model: FetchSpec = load_fetch_spec()
+        self.limits = drive_limits(config, self.model)
         torso = int(self.model.torso[0])
         plant = world.plant
         self.torso_velocity = float(plant.GetVelocityUpperLimits()[world.fetch_slice][torso])
@@ -118,9 +120,9 @@ class BasePlanner:
 
         ``torso_to``: raise or lower the torso to this height during the drive
         where that stays collision-free (else the torso stays where it is).
-        A path that grazes an obstacle between edge checks (no path in time, or
-        every timed variant fails the dense check) is planned once more with
-        a fresh seed and edges checked twice as finely.
+        A motion that fails (no route in time, or no collision-free turn-drive-turn
+        motion along it) is planned once more with a fresh seed and edges
+        checked twice as finely.
         """
         try:
             return self._plan_once(q_fetch, goal_base, name, self.config.base_edge_step_m,
@@ -145,15 +147,41 @@ class BasePlanner:
         posture = np.array(q_fetch, float)
         base_only = np.asarray(m.base)
         base_torso = np.append(base_only, m.torso[0])
-
         valid_base = self.world.validity(posture, base_only)
-        valid_base_torso = self.world.validity(posture, base_torso)
 
+        route = self._route(start, goal, valid_base, edge_step, name)
+        poses = self._follow(route, start, goal, valid_base)
+        if poses is None:
+            poses = self._anchored(start, goal, valid_base, edge_step, name)
+        if poses is None:
+            raise RetimeError(name, "no turn-drive-turn motion along the planned route is "
+                              "collision-free (turns in place sweep the arm)")
+        timing_started = time.perf_counter()
+        traj = time_profile(poses, self.limits)
+        path, indices = poses, base_only
+        torso_now = float(q_fetch[m.torso[0]])
+        if torso_to is not None:
+            target = float(np.clip(torso_to, *self.torso_bounds))
+            if abs(target - torso_now) > 1e-4:
+                with_torso = add_torso(traj, torso_now, target, self.torso_velocity,
+                                       self.torso_velocity * self.config.accel_scale)
+                valid_torso = self.world.validity(posture, base_torso)
+                samples = sample_trajectory(with_torso, self.config.check_step_s)
+                if all_valid(samples, valid_torso):
+                    traj, indices = with_torso, base_torso
+                    path = _with_torso_column(poses, traj)
+        timed = RetimeResult(traj, traj.end_time() - traj.start_time(), "turn-drive-turn",
+                             time.perf_counter() - timing_started)
+        return BasePlan(path, timed, time.perf_counter() - started, indices)
+
+    def _route(self, start: np.ndarray, goal: np.ndarray, valid, edge_step: float,
+               name: str) -> np.ndarray:
+        """OMPL's (x, y, yaw) path from ``start`` to ``goal``: its waypoints are the route."""
         lo, hi = self._bounds(start, goal)
-        path = plan_path(
+        return plan_path(
             lower=lo,
             upper=hi,
-            is_valid=valid_base,
+            is_valid=valid,
             start=start,
             goals=[goal],
             planner=self.config.base_planner,
@@ -162,38 +190,48 @@ class BasePlanner:
             seed=problem_seed(self.seed, name),
             name=name,
         )
-        vel, acc = base_limits(self.config)
-        smooth = respread_yaw(path)
-        variants: list[np.ndarray] = []
-        torso_now = float(q_fetch[m.torso[0]])
-        if torso_to is not None:
-            target = float(np.clip(torso_to, *self.torso_bounds))
-            if abs(target - torso_now) > 1e-4:
-                variants.append(with_torso(smooth, torso_now, target))
-        variants.append(smooth)
-        if not np.allclose(smooth, path):
-            variants.append(path)
-        failures = []
-        for variant in variants:
-            v, a = vel, acc
-            if variant.shape[1] == 4:
-                v = np.append(vel, self.torso_velocity)
-                a = np.append(acc, self.torso_velocity * self.config.accel_scale)
-            try:
-                timed = retime_path(
-                    variant,
-                    vel_limits=v,
-                    acc_limits=a,
-                    is_valid=valid_base_torso if variant.shape[1] == 4 else valid_base,
-                    check_step_s=self.config.check_step_s,
-                    name=name,
-                    densify_step=0.15,
-                    planar=(0, 1),
-                    corner_cuts=self.config.base_corner_cuts_m,
-                )
-            except RetimeError as exc:
-                failures.append(str(exc))
-                continue
-            indices = base_torso if variant.shape[1] == 4 else base_only
-            return BasePlan(variant, timed, time.perf_counter() - started, indices)
-        raise RetimeError(name, "; ".join(failures))
+
+    def _follow(self, route: np.ndarray, start: np.ndarray, goal: np.ndarray, valid
+                ) -> np.ndarray | None:
+        """Collision-free turn-drive-turn poses along ``route``'s waypoints (None if none)."""
+        lim = self.limits
+        drive_step = self.config.check_step_s * lim.speed
+        turn_step = self.config.check_step_s * lim.yaw_rate
+
+        def drive_ok(a: np.ndarray, b: np.ndarray, yaw: float) -> bool:
+            return _samples_valid(np.array([a[0], a[1], yaw]), np.array([b[0], b[1], yaw]),
+                                  valid, drive_step)
+
+        def turn_ok(xy: np.ndarray, yaw: float, turn: float) -> bool:
+            return _samples_valid(np.array([xy[0], xy[1], yaw]),
+                                  np.array([xy[0], xy[1], yaw + turn]), valid, turn_step)
+
+        return turn_drive_turn(route[:, :2], float(start[2]), float(goal[2]), lim,
+                               self.model.drive.max_reverse, drive_ok, turn_ok)
+
+    def _anchored(self, start: np.ndarray, goal: np.ndarray, valid, edge_step: float,
+                  name: str) -> np.ndarray | None:
+        """Back straight out of ``start`` and drive straight into ``goal`` (``ANCHOR_M``),
+        on a route planned between those two poses; None when that fails too."""
+        back = np.array([math.cos(start[2]), math.sin(start[2]), 0.0]) * ANCHOR_M
+        ahead = np.array([math.cos(goal[2]), math.sin(goal[2]), 0.0]) * ANCHOR_M
+        inner_start, inner_goal = start - back, goal - ahead
+        if not (valid(inner_start) and valid(inner_goal)):
+            return None
+        try:
+            middle = self._route(inner_start, inner_goal, valid, edge_step, f"{name}/anchored")
+        except (PlanningTimeout, InvalidEndpoint):
+            return None
+        route = np.vstack([start, middle, goal])
+        return self._follow(route, start, goal, valid)
+
+
+def _with_torso_column(poses: np.ndarray, traj) -> np.ndarray:
+    """``poses`` with the torso height at the moment each is reached (the last: the end)."""
+    knots = np.asarray(traj.get_segment_times())
+    at_rest = [t for t in knots
+               if np.max(np.abs(traj.EvalDerivative(t, 1).ravel()[:3])) < 1e-12]
+    torso = [float(traj.value(t).ravel()[3]) for t in at_rest[: len(poses)]]
+    torso += [torso[-1]] * (len(poses) - len(torso))
+    torso[-1] = float(traj.value(traj.end_time()).ravel()[3])
+    return np.column_stack([poses, torso])

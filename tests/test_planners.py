@@ -10,9 +10,10 @@ from pact_drake.catalog import load_object_kinds, load_scene
 from pact_drake.fetch import load_fetch_spec
 from pact_drake.world import Goal
 from planners.arm_planner import UNTUCK_TORSO, ArmPlanner
-from planners.base_planner import BasePlanner, base_limits, respread_yaw
+from planners.base_planner import BasePlanner, base_limits
 from planners.collision import PlanningWorld
 from planners.config import PlanningConfig
+from planners.diff_drive import body_velocity, is_turn_drive_turn
 from planners.grasp import FINGERTIP_REACH_M, SLIDE_STEP_M, GraspFailure, GraspPlanner
 from planners.grasp_geometry import depth_inside, footprint_radius, free_sides
 from planners.ompl_util import PlanningTimeout, plan_path, planner_class, shortcut
@@ -57,7 +58,7 @@ def test_held_object_is_counted_and_filtered_against_the_hand(world):
     )
     with world.holding(oid, X_low):
         assert not world.is_free(q)
-        assert any("held_" in b for pair in world.colliding_pairs(q) for b in pair)
+        assert any(b == f"held:{oid}" for pair in world.colliding_pairs(q) for b in pair)
     assert world.is_free(q)  # detached again
 
 
@@ -174,16 +175,15 @@ def test_base_plan_respects_speed_limits_and_avoids_collisions(world):
     for xyt in sample_trajectory(plan.timed.trajectory, 0.05):
         assert world.is_free(M.with_base(q0, xyt))
     np.testing.assert_allclose(plan.path[-1][:2], goal[:2])
-
-
-def test_respread_yaw_turns_steadily_along_the_path():
-    path = np.array([[0.0, 0.0, 0.0], [1.0, 0.0, 2.5], [1.0, 1.0, -2.0], [3.0, 1.0, 1.0]])
-    out = respread_yaw(path)
-    np.testing.assert_array_equal(out[:, :2], path[:, :2])
-    # Planar length 1, 1, 2 of 4: yaw 0, 1/4, 1/2, 1 of the way from 0 to 1.
-    np.testing.assert_allclose(out[:, 2], [0.0, 0.25, 0.5, 1.0])
-    turn = np.array([[0.0, 0.0, 0.0], [0.0, 0.0, 1.0]])
-    np.testing.assert_array_equal(respread_yaw(turn), turn)
+    # A differential drive: turns in place and straight drives, never sideways.
+    assert is_turn_drive_turn(plan.path) and len(plan.path) >= 3
+    traj = plan.timed.trajectory
+    for t in np.linspace(0.0, traj.end_time(), 301):
+        yaw = traj.value(t).ravel()[2]
+        xd, yd, _ = traj.EvalDerivative(t, 1).ravel()
+        assert abs(body_velocity(yaw, xd, yd)[1]) < 1e-9
+    np.testing.assert_allclose(traj.value(traj.end_time()).ravel(), plan.path[-1], atol=1e-12)
+    assert abs(math.remainder(plan.path[-1][2] - goal[2], 2 * math.pi)) < 1e-9
 
 
 def test_torso_rises_during_the_drive(world):
@@ -203,6 +203,8 @@ def test_torso_rises_during_the_drive(world):
         q = M.with_base(q0, x[:3])
         q[torso] = x[3]
         assert world.is_free(q)
+    assert is_turn_drive_turn(plan.path[:, :3])
+    np.testing.assert_allclose(plan.path[-1], traj.value(traj.end_time()).ravel(), atol=1e-12)
 
 
 def test_arm_plan_within_joint_limits(world):

@@ -38,3 +38,16 @@ configurations:
           upperarm_roll_joint: 0.0, elbow_flex_joint: -1.8, forearm_roll_joint: 0.0,
           wrist_flex_joint: 0.9, wrist_roll_joint: 0.0, l_gripper_finger_joint: 0.05,
           r_gripper_finger_joint: 0.05}
+# The differential-drive base (docs/base_motion.md). The planar joints base_x,
+# base_y, base_theta carry it in the plant; planned base motion obeys these.
+# wheel_separation: the published track width (Fetch base_controller
+# track_width, 0.37476 m); wheel_radius from its radians_per_meter (16.5289);
+# max_wheel_speed: the Fetch's published top speed, 1.0 m/s, as the ground speed
+# of either wheel; max_wheel_accel: not published, the planning default (1 m/s^2).
+# max_reverse: the longest straight drive backwards (the Fetch's laser looks ahead).
+drive:
+  wheel_separation: 0.37476
+  wheel_radius: 0.0605
+  max_wheel_speed: 1.0
+  max_wheel_accel: 1.0
+  max_reverse: 1.0
