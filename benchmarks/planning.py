@@ -1,12 +1,16 @@
-"""Planning and execution benchmark over random feasible pick-and-place goals.
+"""Planning and execution benchmark over pick-and-place goals: feasible ones, or the
+goals the simulated people really need.
 
-    python -m benchmarks.planning --goals 100 [--fidelity both|physics|kinematic] [--seed 0]
+    python -m benchmarks.planning [--goals feasible|needs] [--count N]
+        [--fidelity both|physics|kinematic] [--seed 0] [--verify-declined K]
+        [--set planning.arm_time_limit_s=30 ...]
 
 (Run it as a module: benchmarks/logging.py would shadow the standard library
 if the script were run by path.)
 
-Goals are drawn (from the seed) across all scenes and are FEASIBLE by this rule
-(:func:`feasible_pair`): the source and target receptacles are reachable kinds
+``--goals feasible`` (the default; ``--count`` 100): goals drawn (from the seed)
+across all scenes that are FEASIBLE by this rule (:func:`feasible_pair`): the
+source and target receptacles are reachable kinds
 (not wardrobe tops or display cases) with surfaces between 0.3 and 1.2 m; an
 object under a shelf board (a receptacle with a clearance) must have a side grasp
 (the gripper cannot reach down under a board) that approaches from an accessible
@@ -15,10 +19,24 @@ surface (the wrist, about 6 cm in radius, passes over the shelf's front edge at
 that height); a shelf target needs such a side grasp too, and clearance >= object
 height + 0.12 m gripper headroom (SceneRules); the target surface must be wider
 than the object's footprint circle plus the edge margins.
-Each fidelity runs the same goals; success is reported on these goals.
-Prints success rate and the median / p95 of base and arm planning, IK,
-TOPP-RA, trajectory duration, the physics real-time factor and wall time per goal,
-and the planning world's collision checks per second.
+
+``--goals needs`` (``--count`` 0: all of them): the simulated people's own Type 1
+tasks, as episodes produce them: every person (10) in every scene (5) at the
+protocol's hours 9-20 of day 0, the tasks of each need after the first (the one
+the person does and the robot watches), each from the scene's catalog state. The
+benchmark is the judge's side, so it reads the person generator; the robot's
+feasibility check (planners.feasibility) sees only the catalog. The executor
+checks every goal before planning and declines the infeasible ones; the
+benchmark reports the outcome of every goal by failure class, the declines with
+their reasons, the check's time per goal (median, p95; the per-scene reach maps
+are built first and timed apart), and runs the planner with the check off on up
+to ``--verify-declined`` declined goals: how many of them it would in fact do.
+
+Each fidelity runs the same goals. Prints success rate and the median / p95 of
+base and arm planning, IK, TOPP-RA, trajectory duration, the physics real-time
+factor and wall time per goal, and the planning world's collision checks per second.
+OMPL time limits are wall-clock: on a loaded machine pass generous ones
+(``--set planning.arm_time_limit_s=30 --set planning.base_time_limit_s=30``).
 """
 
 from __future__ import annotations
@@ -32,8 +50,10 @@ from tqdm import tqdm
 
 from pact_drake.catalog import is_reachable_receptacle, list_scenes, load_object_kinds, load_scene
 from pact_drake.scenario import load_scenario
+from pact_drake.seeding import derive_seed
 from pact_drake.sim.execution import AssistanceExecutor, build_assistance_station
-from pact_drake.world import Goal
+from pact_drake.world import CollaborationType, Goal
+from planners.feasibility import reach_map
 from planners.grasp_geometry import footprint_radius, free_sides, grasp_candidates
 
 PLACE_MARGIN = 0.05  # PlanningConfig.place_edge_margin_m
@@ -112,38 +132,82 @@ def feasible_goals(n: int, seed: int) -> list[tuple[str, Goal]]:
     return goals
 
 
+HOURS = tuple(range(9, 21))  # the protocol's decision hours
+
+
+def needs_goals(seed: int) -> list[tuple[str, Goal]]:
+    """Every Type 1 task after the first of every person's need, in every scene, at
+    hours 9-20 of day 0 (the person generator: human.simulator.SimulatedHuman)."""
+    from human.profiles import load_profiles
+    from human.simulator import SimulatedHuman
+
+    goals = []
+    for profile in load_profiles():
+        for scene in list_scenes():
+            catalog = load_scene(scene)
+            person = SimulatedHuman(profile, derive_seed(seed, "human", profile.id))
+            for hour in HOURS:
+                need = person.need_at(0, hour, catalog, CollaborationType.PICK_PLACE)
+                goals.extend((scene, Goal("pick_place", t.object_id, t.receptacle))
+                             for t in need.tasks[1:])
+    return goals
+
+
+def sample(goals: list, count: int, seed: int) -> list:
+    """``count`` of ``goals`` drawn without replacement from the seed (all if 0 or more)."""
+    if count <= 0 or count >= len(goals):
+        return list(goals)
+    keep = np.random.default_rng([seed, 17]).choice(len(goals), size=count, replace=False)
+    return [goals[i] for i in sorted(keep)]
+
+
 def pct(values, q):
     return float(np.percentile(values, q)) if values else float("nan")
 
 
-def run(fidelity: str, goals, seed: int) -> dict[str, list[float]]:
-    stats: dict[str, list[float]] = defaultdict(list)
+def _reset_objects(station) -> None:
+    """Objects that moved go back to the catalog's poses (a teleport wakes an object,
+    so the others are left asleep); the robot goes on from where it is."""
+    for oid, X in station.handles.scene.X_WO_default.items():
+        if np.linalg.norm(station.object_pose(oid).translation() - X.translation()) > 1e-3:
+            station.set_object_pose(oid, X)
+
+
+def run(fidelity: str, goals, seed: int, overrides: list[str],
+        verify_declined: int = 0) -> dict[str, list]:
+    stats: dict[str, list] = defaultdict(list)
     by_scene = defaultdict(list)
     for scene, goal in goals:
         by_scene[scene].append(goal)
     bar = tqdm(total=len(goals), desc=fidelity)
     for scene, scene_goals in by_scene.items():
-        scenario = load_scenario("default", [f"station.scene={scene}"])
+        scenario = load_scenario("default", [f"station.scene={scene}", *overrides])
         station = build_assistance_station(scenario)
+        t0 = time.perf_counter()
+        reach_map(station.catalog, scenario.planning).build()
+        stats["reach_map_s"].append(time.perf_counter() - t0)
         executor = AssistanceExecutor(station, scenario.planning, seed, fidelity)
+        declined = []
         for goal in scene_goals:
-            # Each goal starts from the catalog's scene: objects that moved are put
-            # back (a teleport wakes an object, so the others are left asleep); the
-            # robot goes on from where the last goal left it.
-            for oid, X in station.handles.scene.X_WO_default.items():
-                if np.linalg.norm(station.object_pose(oid).translation() - X.translation()) > 1e-3:
-                    station.set_object_pose(oid, X)
+            _reset_objects(station)
             t0 = time.perf_counter()
             out = executor.execute_goal(goal)
             stats["wall_s"].append(time.perf_counter() - t0)
-            stats["success"].append(float(out.success))
-            if not out.success:
-                stats["failures"].append(
-                    f"{scene}:{goal.object_id}->{goal.receptacle}:{out.reason}"
-                    f" ({getattr(executor, 'last_failure', '')})"
-                )
             t = executor.last_timings
-            if out.success or t:
+            stats["check_s"].append(t["feasibility_s"])
+            stats["reason"].append(out.reason)
+            label = f"{scene}:{goal.object_id}->{goal.receptacle}"
+            if out.reason == "declined":
+                stats["declined"].append((out.feasibility, f"{label}: {out.feasibility_reason}"))
+                declined.append(goal)
+                bar.update(1)
+                continue
+            stats["success"].append(float(out.success))
+            if out.note:
+                stats["notes"].append(f"{label}: {out.note}")
+            if not out.success:
+                stats["failures"].append(f"{label}:{out.reason} ({executor.last_failure})")
+            if out.success or "plan_s" in t:
                 for key in ("base_plan_s", "arm_plan_s", "ik_s", "retime_s", "plan_s"):
                     if key in t:
                         stats[key].append(t[key])
@@ -153,52 +217,120 @@ def run(fidelity: str, goals, seed: int) -> dict[str, list[float]]:
             bar.update(1)
         stats["collision_checks"].append(executor.world.num_checks)
         stats["collision_check_s"].append(executor.world.check_time_s)
+        # Would the planner have done the declined goals? (the check off)
+        executor.check_feasibility = False
+        for goal in declined[: max(0, verify_declined - len(stats["verified"]))]:
+            _reset_objects(station)
+            out = executor.execute_goal(goal)
+            stats["verified"].append(
+                (out.success, f"{scene}:{goal.object_id}->{goal.receptacle}: {out.reason}"))
     bar.close()
     return stats
 
 
-def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--goals", type=int, default=100)
-    parser.add_argument("--fidelity", default="both", choices=["both", "physics", "kinematic"])
-    parser.add_argument("--seed", type=int, default=0)
-    args = parser.parse_args()
-    goals = feasible_goals(args.goals, args.seed)
-    fidelities = ["kinematic", "physics"] if args.fidelity == "both" else [args.fidelity]
-    results = {f: run(f, goals, args.seed) for f in fidelities}
+def _table(results: dict[str, dict], fidelities: list[str]) -> None:
     rows = [
-        ("success rate", "success", None),
-        ("base plan (s)", "base_plan_s", 1),
-        ("arm plan (s, all arm motions of a goal)", "arm_plan_s", 1),
-        ("IK (s)", "ik_s", 1),
-        ("TOPP-RA + dense check (s)", "retime_s", 1),
-        ("planning total (s)", "plan_s", 1),
-        ("trajectory duration (s)", "trajectory_s", 1),
-        ("physics real-time factor", "rtf", 1),
-        ("wall time per pick-and-place (s)", "wall_s", 1),
+        ("base plan (s)", "base_plan_s"),
+        ("arm plan (s, all arm motions of a goal)", "arm_plan_s"),
+        ("IK (s)", "ik_s"),
+        ("TOPP-RA + dense check (s)", "retime_s"),
+        ("planning total (s)", "plan_s"),
+        ("trajectory duration (s)", "trajectory_s"),
+        ("physics real-time factor", "rtf"),
+        ("wall time per pick-and-place (s)", "wall_s"),
+        ("feasibility check per goal (ms)", "check_ms"),
     ]
-    print(f"\n{len(goals)} goals across {len({s for s, _ in goals})} scenes, seed {args.seed}")
-    header = f"{'metric':44s}" + "".join(
-        f"{f + ' median':>18s}{f + ' p95':>16s}" for f in fidelities
-    )
-    print(header)
-    for label, key, _ in rows:
+    print(f"{'metric':44s}" + "".join(f"{f + ' median':>18s}{f + ' p95':>16s}"
+                                     for f in fidelities))
+    line = f"{'success rate (goals not declined)':44s}"
+    for f in fidelities:
+        vals = results[f].get("success", [])
+        line += f"{100 * np.mean(vals) if vals else float('nan'):17.1f}%{'':>16s}"
+    print(line)
+    for label, key in rows:
         line = f"{label:44s}"
         for f in fidelities:
-            vals = results[f].get(key, [])
-            if key == "success":
-                line += f"{100 * np.mean(vals) if vals else float('nan'):17.1f}%{'':>16s}"
+            if key == "check_ms":
+                vals = [1000 * v for v in results[f].get("check_s", [])]
             else:
-                line += f"{pct(vals, 50):18.3f}{pct(vals, 95):16.3f}"
+                vals = results[f].get(key, [])
+            line += f"{pct(vals, 50):18.3f}{pct(vals, 95):16.3f}"
         print(line)
+
+
+def _classes(results: dict[str, dict], fidelities: list[str]) -> None:
+    """Every goal's outcome by class (ok, declined, each failure reason)."""
+    print(f"\n{'outcome class':44s}" + "".join(f"{f:>18s}" for f in fidelities))
+    classes = sorted({r for f in fidelities for r in results[f]["reason"]},
+                     key=lambda r: (r != "ok", r != "declined", r))
+    for cls in classes:
+        line = f"{cls:44s}"
+        for f in fidelities:
+            reasons = results[f]["reason"]
+            n = reasons.count(cls)
+            line += f"{n:>9d} {100 * n / len(reasons):6.1f}%  "
+        print(line)
+    for f in fidelities:
+        declined = results[f].get("declined", [])
+        n = len(results[f]["reason"])
+        print(f"\n{f}: {len(declined)} of {n} goals declined as infeasible "
+              f"({100 * len(declined) / n:.1f}%)")
+        for code in sorted({c for c, _ in declined}):
+            items = [r for c, r in declined if c == code]
+            print(f"  {code}: {len(items)}")
+            for r in sorted(set(items)):
+                print(f"    {items.count(r)} x {r}")
+        verified = results[f].get("verified", [])
+        if verified:
+            done = sum(ok for ok, _ in verified)
+            print(f"  planner with the check off, on {len(verified)} declined goals: "
+                  f"{done} succeeded")
+            for ok, r in verified:
+                print(f"    {'SUCCESS' if ok else 'failed '} {r}")
+        maps = results[f].get("reach_map_s", [])
+        if maps:
+            print(f"  reach maps: {len(maps)} scenes, {np.median(maps):.2f} s median to build")
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--goals", default="feasible", choices=["feasible", "needs"],
+                        help="feasible: goals passing the feasibility rule; needs: the "
+                             "people's own Type 1 tasks")
+    parser.add_argument("--count", type=int, default=None,
+                        help="goals (feasible: default 100; needs: default 0 = all)")
+    parser.add_argument("--fidelity", default="both", choices=["both", "physics", "kinematic"])
+    parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--verify-declined", type=int, default=20,
+                        help="run the planner (check off) on up to this many declined goals")
+    parser.add_argument("--set", action="append", default=[], metavar="SECTION.FIELD=VALUE",
+                        help="scenario override, e.g. planning.arm_time_limit_s=30")
+    args = parser.parse_args()
+    if args.goals == "feasible":
+        goals = feasible_goals(100 if args.count is None else args.count, args.seed)
+        total = len(goals)
+    else:
+        everything = needs_goals(args.seed)
+        total = len(everything)
+        goals = sample(everything, args.count or 0, args.seed)
+    fidelities = ["kinematic", "physics"] if args.fidelity == "both" else [args.fidelity]
+    results = {f: run(f, goals, args.seed, args.set, args.verify_declined)
+               for f in fidelities}
+    print(f"\n{len(goals)} {args.goals} goals (of {total}) across "
+          f"{len({s for s, _ in goals})} scenes, seed {args.seed}"
+          + (f", overrides {' '.join(args.set)}" if args.set else ""))
+    _table(results, fidelities)
+    _classes(results, fidelities)
     for f in fidelities:
         checks = sum(results[f]["collision_checks"])
         seconds = sum(results[f]["collision_check_s"])
-        print(f"{f}: {checks} collision checks in {seconds:.1f} s, {checks / seconds:.0f} per"
-              " second (batched ones in parallel on all cores)")
+        print(f"{f}: {checks} collision checks in {seconds:.1f} s, "
+              f"{checks / max(seconds, 1e-9):.0f} per second (batched ones in parallel)")
     for f in fidelities:
         for failure in results[f].get("failures", []):
             print(f"  {f} failure: {failure}")
+        for note in results[f].get("notes", []):
+            print(f"  {f} note: {note}")
 
 
 if __name__ == "__main__":

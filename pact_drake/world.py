@@ -365,13 +365,21 @@ class GoalOutcome:
 
     goal: Goal
     success: bool
-    reason: str  # "ok" or no_ik, planning_timeout, collision, slipped, fell, not_found, ...
+    reason: str  # "ok", declined, or no_ik, planning_timeout, collision, slipped, fell, ...
     final_position: Vec3 | None = None
     final_rpy: Vec3 | None = None
     plan_time_s: float = 0.0
     trajectory_duration_s: float = 0.0
     wall_time_s: float = 0.0
     message: str = ""  # what failed, when it failed in planning (names the motion or pose)
+    # The feasibility check run before planning (planners.feasibility): "ok", a failure
+    # class (closed, above_reach, not_graspable, no_place_area, not_found) when the goal
+    # was declined (reason "declined"), "" when not checked; and its reason.
+    feasibility: str = ""
+    feasibility_reason: str = ""
+    # What the planner chose that the goal did not say (e.g. another free spot of the
+    # same kind, a standoff taken because the person stood in the way); "" if nothing.
+    note: str = ""
 
 
 @dataclass(frozen=True)
@@ -422,6 +430,10 @@ class StageRecord:
     answer: Answer | None
     final: tuple[Any, ...]  # final intents or tasks after Infer
     policy_info: dict[str, Any] = field(default_factory=dict)
+    # Task stage: the robot's feasibility check of its kept candidates' goals before the
+    # ask decision (from its own scene knowledge), one "<object> -> <receptacle>: <reason>"
+    # per goal it judged infeasible; () when all were feasible or nothing was checked.
+    infeasible: tuple[str, ...] = ()
 
 
 @dataclass(frozen=True)

@@ -49,6 +49,10 @@ class AskContext:
     budget_left: int
     budget_total: int
     final_intents: tuple[Any, ...] = ()  # task stage: the final inferred intents
+    # Task stage: why goals of the kept candidates are physically infeasible (the robot's
+    # own check of its scene knowledge); non-empty raises the value of asking (the robot
+    # asks whenever it has budget, see reasoning.robot).
+    infeasible: tuple[str, ...] = ()
 
 
 @dataclass(frozen=True)

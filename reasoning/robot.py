@@ -39,9 +39,7 @@ import torch
 from pact_drake.world import (
     Answer,
     Assistance,
-    CollaborationType,
     Feedback,
-    Goal,
     Intent,
     Observation,
     Question,
@@ -52,6 +50,7 @@ from pact_drake.world import (
     Task,
 )
 
+from .acting import pi_act
 from .ask_policy import AskContext, AskDecision, AskPolicy, Budget, RobotState
 from .checkpoint import (
     HISTORY_FILE,
@@ -60,6 +59,12 @@ from .checkpoint import (
     save_checkpoint,
 )
 from .config import RobotConfig
+from .goal_feasibility import (
+    FeasibilityCheck,
+    FeasibilityProblem,
+    feasibility_question,
+    infeasible_goals,
+)
 from .history import HistoryRecord, HistoryStore
 from .infer import infer_intent, infer_task, is_observed_task
 from .intent_head import INTENT_ROW_DIM, IntentHead, IntentInputs, history_intent_votes
@@ -131,46 +136,6 @@ def _question_text(stage: str, kept: tuple[Any, ...]) -> str:
     return f"Should I {guesses}? Which objects and places do you need?"
 
 
-def handover_receptacle(catalog: SceneCatalog, observation: Observation,
-                        excluded: tuple[str, ...]) -> str:
-    """The surface in the person's room nearest the person (any room if none there)."""
-    usable = [r for r in catalog.receptacles if r.kind not in excluded]
-    if not usable:
-        raise ValueError(f"scene '{catalog.name}' has no receptacle usable for a hand-over")
-    in_room = [r for r in usable if r.room == observation.person_room]
-    pool = in_room or usable
-    px, py = observation.person_xy
-    return min(pool, key=lambda r: (math.hypot(r.center[0] - px, r.center[1] - py), r.id)).id
-
-
-def pi_act(observation: Observation, catalog: SceneCatalog, tasks: tuple[Task, ...],
-           config: RobotConfig) -> Assistance:
-    """Goals for the final tasks: Type 1 pick_place, Type 2 bring_to_person."""
-    goals: list[Goal] = []
-    seen: set[str] = set()
-    handover: str | None = None
-    for t in tasks:
-        if t.object_id in seen or is_observed_task(t, observation):
-            continue
-        try:
-            catalog.object(t.object_id)
-        except KeyError as err:
-            raise ValueError(f"pi_act: task '{t.text}': {err.args[0]}") from err
-        seen.add(t.object_id)
-        if observation.collaboration == CollaborationType.PICK_PLACE:
-            try:
-                catalog.receptacle(t.receptacle)
-            except KeyError as err:
-                raise ValueError(f"pi_act: task '{t.text}': {err.args[0]}") from err
-            goals.append(Goal("pick_place", t.object_id, t.receptacle))
-        else:
-            if handover is None:
-                handover = handover_receptacle(catalog, observation,
-                                               config.handover_excluded_kinds)
-            goals.append(Goal("bring_to_person", t.object_id, handover))
-    return Assistance(goals=tuple(goals))
-
-
 class Robot:
     """PACT's robot: heads, history, two ask policies, and the Algorithm 1 loop."""
 
@@ -228,8 +193,15 @@ class Robot:
         ask: Callable[[Question], Answer],
         budget: Budget,
         person_label: str = "",
+        feasibility: FeasibilityCheck | None = None,
     ) -> RobotStep:
-        """One step of Algorithm 1; returns what was inferred, asked and will be done."""
+        """One step of Algorithm 1; returns what was inferred, asked and will be done.
+
+        ``feasibility`` (the embodiment's physical check of a goal from the scene catalog):
+        before the task stage's ask decision the kept candidates' goals are checked; an
+        infeasible one is an uncertainty the policy sees (``AskContext.infeasible``) and the
+        robot asks about it when it has budget (the question offers an alternative).
+        """
         t0 = time.perf_counter()
         self.current_catalog = catalog
         ctx = encode_context(observation, catalog)
@@ -278,9 +250,10 @@ class Robot:
         weights = self._intent_weights(intent_stage, final_intents)
         tscored, trows, task_inputs = self._task_candidates(final_intents, weights)
         internals["task_inputs"] = task_inputs
+        problems = self._infeasible(observation, catalog, tscored, feasibility)
         task_stage, task_ctx, task_dec = self._stage(
             Stage.TASK, tscored, state, budget, ask, self.task_policy, final_intents,
-            lambda a: infer_task(tscored, a, observation))
+            lambda a: infer_task(tscored, a, observation), problems)
         internals.update(task_rows=trows, task_ctx=task_ctx, task_dec=task_dec,
                          final_intents=final_intents)
         t_task = time.perf_counter()
@@ -290,6 +263,19 @@ class Robot:
         timings = {"state_s": t_state - t0, "intent_s": t_intent - t_state,
                    "task_s": t_task - t_intent, "act_s": t_end - t_task, "total_s": t_end - t0}
         return RobotStep(intent_stage, task_stage, assistance, state, timings, internals)
+
+    def _infeasible(self, observation: Observation, catalog: SceneCatalog,
+                    scored: tuple[Scored, ...], check: FeasibilityCheck | None
+                    ) -> tuple[FeasibilityProblem, ...]:
+        """The kept candidates' goals (``pi_act``) that the robot's check rejects."""
+        kept = tuple(s.candidate for s in scored if s.kept)
+        if check is None or not kept:
+            return ()
+        try:
+            goals = pi_act(observation, catalog, kept, self.config).goals
+        except ValueError:
+            return ()
+        return infeasible_goals(catalog, goals, check)
 
     def _task_candidates(self, final_intents: tuple[Intent, ...], weights: tuple[float, ...]
                          ) -> tuple[tuple[Scored, ...], np.ndarray | None, TaskInputs]:
@@ -330,19 +316,27 @@ class Robot:
         self, stage: str, scored: tuple[Scored, ...], state: RobotState, budget: Budget,
         ask: Callable[[Question], Answer], policy: AskPolicy, final_intents: tuple[Intent, ...],
         infer: Callable[[Answer | None], tuple],
+        problems: tuple[FeasibilityProblem, ...] = (),
     ) -> tuple[StageRecord, AskContext, AskDecision]:
-        """Ask-or-act at one stage: pi_ask, the hard budget, the question, Infer_m."""
+        """Ask-or-act at one stage: pi_ask, the hard budget, the question, Infer_m.
+
+        ``problems`` (infeasible goals of the kept candidates) make the robot ask
+        whatever the policy says, budget permitting, about those goals."""
         ctx = AskContext(stage=stage, state=state, candidates=scored, budget_left=budget.left,
-                         budget_total=budget.per_day, final_intents=final_intents)
+                         budget_total=budget.per_day, final_intents=final_intents,
+                         infeasible=tuple(p.text for p in problems))
         decision = policy.decide(ctx)
         if decision.probability is not None and not math.isfinite(decision.probability):
             raise ValueError(f"{stage} ask policy {policy.name!r} returned probability "
                              f"{decision.probability}")
-        asked = bool(decision.ask) and budget.try_spend()
+        forced = bool(problems) and not decision.ask
+        asked = (bool(decision.ask) or forced) and budget.try_spend()
         question = answer = None
         if asked:
             kept = tuple(s.candidate for s in scored if s.kept)
-            question = Question(stage=stage, text=_question_text(stage, kept))
+            text = (feasibility_question(self.current_catalog, problems) if problems
+                    else _question_text(stage, kept))
+            question = Question(stage=stage, text=text)
             answer = ask(question)
             if answer is not None and not isinstance(answer, Answer):
                 raise TypeError(f"ask callback returned {type(answer).__name__}, not Answer")
@@ -351,10 +345,13 @@ class Robot:
                                  f"'{stage}' question")
         final = infer(answer)
         info = {**dict(decision.info), **self.selection.stage_info(stage)}
+        if forced:
+            info["feasibility_ask"] = True
         record = StageRecord(stage=stage, candidates=scored, asked=asked,
                              policy_wanted_ask=bool(decision.ask),
                              ask_probability=decision.probability, question=question,
-                             answer=answer, final=tuple(final), policy_info=info)
+                             answer=answer, final=tuple(final), policy_info=info,
+                             infeasible=ctx.infeasible)
         return record, ctx, decision
 
     # ---------------------------------------------------------------- learn

@@ -18,11 +18,18 @@ Both perceive through the same tracker, recogniser and object reading
 (:func:`pact_drake.run.perception.observe`), with the same seed per step.
 
 ``state()`` / ``restore()`` carry the simulated state through checkpoints.
+
+``goal_check`` is the robot's physical feasibility check of a goal against a scene
+catalog (:func:`planners.feasibility.check_goal_feasible`, the catalog's geometry
+alone): the station embodiments have it, so the robot checks its inferred goals
+before its ask decision; fidelity ``none`` executes nothing and has none (it stays
+free of Drake).
 """
 
 from __future__ import annotations
 
 import dataclasses
+from collections.abc import Callable
 from pathlib import Path
 from typing import Any, Protocol
 
@@ -32,7 +39,16 @@ from pact_drake.catalog import receptacle_under, world_to_surface
 from pact_drake.run.perception import PerceptionConfig, observe, observe_clip, track
 from pact_drake.run.scene_state import SceneState, move_object
 from pact_drake.seeding import derive_seed
-from pact_drake.world import Assistance, CollaborationType, ObjectKind, Observation, Outcome, Task
+from pact_drake.world import (
+    Assistance,
+    CollaborationType,
+    Goal,
+    ObjectKind,
+    Observation,
+    Outcome,
+    SceneCatalog,
+    Task,
+)
 
 # The Fetch's torso height in its start configuration (stow) where nothing moves it.
 STOW_TORSO = 0.0
@@ -55,6 +71,8 @@ class Embodiment(Protocol):
     """What the episode loop needs of a fidelity."""
 
     fidelity: str
+    # (goal, catalog) -> (feasible, reason); None where goals are not executed.
+    goal_check: Callable[[Goal, SceneCatalog], tuple[bool, str]] | None
 
     def start_day(self, scene: SceneState) -> None:
         """Reset the world to ``scene`` (objects, the person, the robot)."""
@@ -86,6 +104,7 @@ class CatalogEmbodiment:
     kinds: dict[str, ObjectKind]
     perception: PerceptionConfig
     fidelity: str = "none"
+    goal_check: None = None
 
     def start_day(self, scene: SceneState) -> None:
         pass
@@ -134,6 +153,13 @@ class StationEmbodiment:
         self.frames_dir: Path | None = (Path(logger.run_dir) / "frames"
                                         if getattr(logger, "run_dir", None) else None)
         self.last_watch = None  # the last first task's Watch (sighting, keyframes, timing)
+
+    def goal_check(self, goal: Goal, catalog: SceneCatalog) -> tuple[bool, str]:
+        """The robot's feasibility check of ``goal`` in ``catalog`` (its scene knowledge)."""
+        from planners.feasibility import check_goal_feasible
+
+        verdict = check_goal_feasible(catalog, self.kinds, goal, self.scenario.planning)
+        return verdict.feasible, verdict.reason
 
     # --- the station -----------------------------------------------------------
     def _ensure_station(self, scene: str) -> None:

@@ -267,8 +267,10 @@ class Episode:
 
         step = None
         try:
+            check = self.embodiment.goal_check
             step = self.robot.act(observation, self.catalog, ask, self.budget,
-                                  self.labels[plan.person])
+                                  self.labels[plan.person],
+                                  **({"feasibility": check} if check is not None else {}))
             intent_stage, task_stage, assistance = step.intent_stage, step.task_stage, \
                 step.assistance
         except Exception as exc:
@@ -374,7 +376,7 @@ class Episode:
             return Outcome(fidelity=self.fidelity, goals=tuple(
                 GoalOutcome(goal=g, success=False, reason="exception") for g in assistance.goals))
         for g in outcome.goals:
-            if not g.success:
+            if not g.success and g.reason != "declined":  # a declined goal is no error
                 detail = f" ({g.message})" if g.message else ""
                 errors.append(f"goal {g.goal.kind} {g.goal.object_id} -> {g.goal.receptacle}: "
                               f"{g.reason}{detail}")

@@ -1,6 +1,12 @@
 """Physical assistance execution: plan a goal completely, then run it in the station.
 
-For each goal the executor syncs the planning world (planners.collision) from
+For each goal the executor first checks that the robot could ever do it
+(:func:`planners.feasibility.check_goal_feasible`: closed or out-of-reach
+receptacles, objects no grasp fits, no free placement area; the station's
+object poses and the catalog's geometry, cached reach maps): a goal judged
+infeasible is declined (reason ``declined``, the check's class and reason in
+``GoalOutcome.feasibility`` / ``feasibility_reason``), nothing moves. Otherwise it
+syncs the planning world (planners.collision) from
 the station's current state and asks :func:`planners.pick_place.plan_goal` for
 the goal's complete plan (pick, carry posture, place, each motion timed and
 collision-checked); ``execute`` stows the arm after the last goal
@@ -33,6 +39,7 @@ from pact_drake.fetch import load_fetch_spec
 from pact_drake.world import Assistance, Goal, GoalOutcome, Outcome
 from planners.collision import PlanningWorld
 from planners.config import PlanningConfig
+from planners.feasibility import Verdict, check_goal_feasible
 from planners.grasp_geometry import grasp_candidates, upright_error
 from planners.pick_place import GoalFailure, GoalPlan, plan_goal, plan_stow
 
@@ -111,10 +118,14 @@ class AssistanceExecutor:
         config: planning settings.
         seed: every random choice (IK restarts, place spots, OMPL) derives from it.
         fidelity: "physics" or "kinematic".
+        check_feasibility: decline goals the feasibility check rejects (False: plan
+            them anyway; the verdict is still recorded; benchmarks use it to test
+            the check against the planner).
     """
 
     def __init__(
-        self, station, config: PlanningConfig, seed: int, fidelity: str = "physics"
+        self, station, config: PlanningConfig, seed: int, fidelity: str = "physics",
+        *, check_feasibility: bool = True,
     ) -> None:
         if fidelity not in FIDELITIES:
             raise ValueError(f"unknown fidelity '{fidelity}' (expected one of {FIDELITIES})")
@@ -122,6 +133,7 @@ class AssistanceExecutor:
         self.config = config
         self.seed = int(seed)
         self.fidelity = fidelity
+        self.check_feasibility = bool(check_feasibility)
         self.model = load_fetch_spec()
         self.world = PlanningWorld(station.catalog, station.kinds, config)
         self.welds = deactivate_welds(station)
@@ -134,6 +146,7 @@ class AssistanceExecutor:
         self.last_plan: GoalPlan | None = None
         self.last_timings: dict[str, float] = {}
         self.last_failure = ""
+        self.last_verdict: Verdict | None = None
 
     # ------------------------------------------------------------ public
 
@@ -148,21 +161,30 @@ class AssistanceExecutor:
         started = time.perf_counter()
         self.goal_count += 1
         key = f"goal{self.goal_count}:{goal.object_id}->{goal.receptacle}"
-        self.last_timings = {}
         self.last_failure = ""
+        verdict = self.feasibility(goal)
+        self.last_verdict = verdict
+        self.last_timings = {"feasibility_s": time.perf_counter() - started}
+        checked = {"feasibility": verdict.code, "feasibility_reason": verdict.reason}
+        if not verdict.feasible and self.check_feasibility:
+            return self._failed(goal, "declined", started, verdict.reason, **checked)
         try:
             self._sync_world()
             plan = self.plan_goal(goal, key)
         except GoalFailure as exc:
-            return self._failed(goal, exc.reason, started, str(exc))
+            return self._failed(goal, exc.reason, started, str(exc), **checked)
         self.last_plan = plan
         plan_time = time.perf_counter() - started
         reason = self._run(plan)
-        ok, judged, p, rpy = self._judge(goal)
+        ok, judged, p, rpy = self._judge(plan.placed_goal)  # a substitute, if planned
         if reason == "ok":
             reason = judged
         wall = time.perf_counter() - started
         self.last_timings.update(plan.timings, plan_s=plan_time, execute_s=wall - plan_time)
+        note = getattr(plan, "note", "") or ""
+        substitute = getattr(plan, "substitute", None)
+        if substitute and not note:
+            note = f"placed on '{substitute}' instead of '{goal.receptacle}'"
         return GoalOutcome(
             goal=goal,
             success=ok and reason == "ok",
@@ -172,7 +194,16 @@ class AssistanceExecutor:
             plan_time_s=plan_time,
             trajectory_duration_s=plan.duration,
             wall_time_s=wall,
+            note=note,
+            **checked,
         )
+
+    def feasibility(self, goal: Goal) -> Verdict:
+        """The feasibility check of ``goal`` against the station's objects as they are now."""
+        st = self.station
+        positions = {o.id: tuple(float(x) for x in st.object_pose(o.id).translation())
+                     for o in st.catalog.objects}
+        return check_goal_feasible(st.catalog, st.kinds, goal, self.config, positions)
 
     # ------------------------------------------------------------ planning
 
@@ -298,7 +329,8 @@ class AssistanceExecutor:
             return False, "fell", *final
         return True, "ok", *final
 
-    def _failed(self, goal: Goal, reason: str, started: float, message: str) -> GoalOutcome:
+    def _failed(self, goal: Goal, reason: str, started: float, message: str,
+                **checked: str) -> GoalOutcome:
         log.info(
             "goal %s %s -> %s failed: %s (%s)",
             goal.kind,
@@ -316,7 +348,8 @@ class AssistanceExecutor:
             pass
         self.last_failure = message
         return GoalOutcome(
-            goal, False, reason, p, rpy, wall_time_s=time.perf_counter() - started, message=message
+            goal, False, reason, p, rpy, wall_time_s=time.perf_counter() - started,
+            message=message, **checked,
         )
 
 
