@@ -298,3 +298,247 @@ def test_episode_events_are_logged_per_step(tmp_path):
         assert not any("ground_truth" in m[2] for m in mine if m[0] != Topics.NEED)
         asked = int(record.intent_stage.asked) + int(record.task_stage.asked)
         assert sum(m[0] == Topics.QUESTION for m in mine) == asked
+
+
+# --------------------------------------------------------------------------
+# JSON schemas of the event topics
+# --------------------------------------------------------------------------
+
+
+def _json_channels(path: Path) -> dict[str, dict]:
+    """topic -> the JSON schema its channel carries (decoded)."""
+    with open(path, "rb") as f:
+        summary = make_reader(f).get_summary()
+    out = {}
+    for channel in summary.channels.values():
+        if channel.message_encoding == "json":
+            schema = summary.schemas[channel.schema_id]
+            assert schema.encoding == "jsonschema", channel.topic
+            out[channel.topic] = json.loads(schema.data)
+    return out
+
+
+def test_event_topics_carry_json_schemas_listing_their_fields(logged):
+    """Every /pact/* topic has its own JSON schema naming its fields (down into the
+    record dataclasses), and every logged message validates against it."""
+    jsonschema = pytest.importorskip("jsonschema")
+    schemas = _json_channels(logged["path"])
+    pact = {t for t in schemas if t.startswith("/pact/")}
+    assert pact >= {Topics.STEP, Topics.NEED, Topics.OBSERVATION, Topics.INTENT_STAGE,
+                    Topics.TASK_STAGE, Topics.QUESTION, Topics.ANSWER, Topics.ASSISTANCE,
+                    Topics.OUTCOME, Topics.FEEDBACK}
+    assert len({schemas[t]["title"] for t in pact}) == len(pact)  # one schema per topic
+    for topic in pact:
+        props = schemas[topic]["properties"]
+        assert {"step", "day", "hour"} <= set(props), topic
+        jsonschema.Draft202012Validator.check_schema(schemas[topic])
+    step = schemas[Topics.STEP]["properties"]
+    assert {"event", "budget_left", "assistance_score", "utility", "ask", "intent_asked",
+            "task_asked"} <= set(step)
+    assert step["utility"]["type"] == ["number", "null"]
+    feedback = schemas[Topics.FEEDBACK]["properties"]["data"]["properties"]
+    assert feedback["assistance_score"]["type"] == ["number", "null"]
+    assert feedback["intent_correct"] == {"type": "boolean"}
+    stage = schemas[Topics.INTENT_STAGE]["properties"]["data"]["properties"]
+    assert {"candidates", "asked", "ask_probability", "question", "answer"} <= set(stage)
+    scored = stage["candidates"]["items"]["properties"]
+    assert scored["score"]["type"] == ["number", "null"] and scored["kept"]["type"] == "boolean"
+    need = schemas[Topics.NEED]["properties"]
+    assert need["ground_truth"]["const"] is True
+    assert "intent" in need["data"]["properties"] and "tasks" in need["data"]["properties"]
+    knots = schemas[Topics.PLAN_KNOTS]["properties"]
+    assert {"plan", "knots", "duration_s", "joint_names"} <= set(knots)
+    checked = 0
+    for topic, _, msg in logged["msgs"]:
+        if topic in schemas:
+            jsonschema.validate(msg, schemas[topic])  # raises on a field of the wrong type
+            checked += 1
+    assert checked >= len(pact)
+    with pytest.raises(jsonschema.ValidationError):  # the schema does constrain
+        jsonschema.validate({"step": "x", "day": 0, "hour": 0, "event": "start"},
+                            schemas[Topics.STEP])
+
+
+def test_running_utility_and_ask_flags_on_step_end(tmp_path):
+    """/pact/step end events carry A_t, the ASK flags and U = sum A / (T + K) so far."""
+    from pact_drake.logs.episode_logger import EpisodeLogger
+
+    with EpisodeLogger(tmp_path, LoggingConfig()) as logger:
+        records = []
+        for step in range(3):
+            rec = hand_record(step=step, day=0)
+            logger.on_step_start(step, 0, 9 + step)
+            logger.on_step_end(rec)
+            records.append(rec)
+    msgs, _ = read_all(logger.mcap_path)
+    ends = [m[2] for m in msgs if m[0] == Topics.STEP and m[2]["event"] == "end"]
+    A = np.cumsum([r.feedback.assistance_score for r in records])
+    K = np.cumsum([r.questions_asked for r in records])
+    assert [e["utility"] for e in ends] == pytest.approx(A / (np.arange(1, 4) + K))
+    assert [e["ask"] for e in ends] == [1, 1, 1] and ends[0]["intent_asked"] == 1
+    assert [e["logged_steps"] for e in ends] == [1, 2, 3]
+
+
+def test_non_finite_numbers_are_written_as_null(tmp_path):
+    """JSON has no NaN: a NaN (fidelity none's physical success) is written as null."""
+    path = tmp_path / "x.mcap"
+    with McapLog(path) as log:
+        log.write_json(Topics.STEP, {"physical_success": float("nan"),
+                                     "v": np.array([1.0, np.inf]), "s": np.float32("nan")}, 0)
+    with open(path, "rb") as f:
+        raw = [m.data for _, _, m in make_reader(f).iter_messages()]
+    assert json.loads(raw[0], parse_constant=lambda c: pytest.fail(f"{c} in JSON")) == {
+        "physical_success": None, "s": None, "v": [1.0, None]}
+
+
+def test_flush_ends_the_chunk_with_the_public_writer_api(tmp_path, monkeypatch):
+    """McapLog.flush() calls mcap's public Writer.flush(), and what was flushed is
+    readable before close."""
+    from mcap.writer import Writer
+
+    calls = []
+    original = Writer.flush
+    monkeypatch.setattr(Writer, "flush", lambda self: (calls.append(1), original(self))[1])
+    path = tmp_path / "x.mcap"
+    log = McapLog(path, McapConfig(chunk_size=1 << 20))
+    log.write_json(Topics.STEP, {"event": "start"}, 5)
+    log.flush()
+    assert calls == [1]
+    from pact_drake.logs.recording import iter_mcap_messages
+
+    assert [m[2] for m in iter_mcap_messages(path)] == [{"event": "start"}]  # before close
+    log.close()
+
+
+# --------------------------------------------------------------------------
+# Kinematic fidelity: the same motion topics as physics
+# --------------------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def kinematic(tmp_path_factory):
+    """One logged kinematic step: a trajectory stepped through by the executor's
+    kinematic playback (sim.kinematic_playback), an object carried with the gripper."""
+    from pact_drake.logs.episode_logger import EpisodeLogger
+    from pact_drake.sim.kinematic_playback import play_kinematically
+    from pact_drake.sim.station import build_station
+    from tests.fixtures.logged_steps import ready_trajectory, scenario
+
+    run = tmp_path_factory.mktemp("kin")
+    sc = scenario()
+    logger = EpisodeLogger(run, LoggingConfig(), scenario=sc)
+    station = build_station(sc, **logger.station_kwargs())
+    logger.on_station(station)
+    logger.on_step_start(STEP, DAY, HOUR)
+    t_start = station.time
+    obj = station.object_ids()[0]
+    X_GO = station.X_WG().inverse().multiply(station.object_pose(obj))
+    traj = ready_trajectory(station, duration=2.0)
+    q_end = play_kinematically(station, traj, carry=(obj, X_GO))
+    out = {"t_start": t_start, "t_end": station.time, "q_end": q_end, "object": obj,
+           "X_WO_end": station.object_pose(obj), "duration": 2.0}
+    logger.on_step_end(hand_record())
+    logger.close()
+    out["msgs"], _ = read_all(logger.mcap_path)
+    return out
+
+
+def test_kinematic_step_logs_plans_and_motion_at_the_physics_rate(kinematic):
+    msgs = kinematic["msgs"]
+    counts = Counter(m[0] for m in msgs)
+    for topic in (Topics.PLAN_EE, Topics.PLAN_BASE, Topics.PLAN_FRAMES, Topics.PLAN_KNOTS):
+        assert counts[topic] == 1, topic
+    assert kinematic["t_end"] - kinematic["t_start"] == pytest.approx(kinematic["duration"])
+    # 10 Hz over the 2 s plan plus the step start's: as many as physics would write.
+    assert abs(counts[Topics.TF] - (kinematic["duration"] / 0.1 + 1)) <= 1.5
+    assert counts[Topics.JOINT_STATES] == counts[Topics.TF]
+    tf_times = [m[1] for m in msgs if m[0] == Topics.TF]
+    assert tf_times == sorted(tf_times) and len(set(tf_times)) == len(tf_times)
+    span = (tf_times[-1] - tf_times[0]) / NS_PER_S
+    assert kinematic["duration"] - 0.1 - 1e-6 <= span <= kinematic["duration"] + 1e-6
+    assert np.diff(tf_times).max() / NS_PER_S <= 0.1 + 0.04 + 1e-6  # no gap over a period
+    # The joint states follow the plan: the base moves 0.3 m, the last one is its end.
+    js = [np.array([j.position for j in m[2].joints]) for m in msgs
+          if m[0] == Topics.JOINT_STATES]
+    assert js[0][0] == pytest.approx(kinematic["q_end"][0] - 0.3, abs=1e-9)
+    assert np.allclose(js[-1], kinematic["q_end"], atol=0.03)
+    assert len({round(float(q[0]), 6) for q in js}) >= 15  # many distinct base positions
+
+
+def test_kinematic_carried_object_rides_with_the_gripper(kinematic):
+    frame = f"objects/{kinematic['object']}"
+    positions = [np.array([(tf.translation.x, tf.translation.y, tf.translation.z)
+                           for tf in m[2].transforms if tf.child_frame_id == frame][0])
+                 for m in kinematic["msgs"] if m[0] == Topics.TF
+                 and any(tf.child_frame_id == frame for tf in m[2].transforms)]
+    assert len(positions) >= 15
+    assert np.linalg.norm(positions[-1] - positions[0]) > 0.2  # carried, not left behind
+    assert np.allclose(positions[-1], kinematic["X_WO_end"].translation(), atol=0.05)
+
+
+def _layout_panels(node) -> list[str]:
+    if isinstance(node, str):
+        return [node]
+    return _layout_panels(node["first"]) + _layout_panels(node["second"])
+
+
+def test_foxglove_layout_names_logged_topics_and_fields(logged):
+    """docs/foxglove_layout.json: a 3D panel on the logged scene and plans, plots of U and
+    ASK over steps and an events table, every path a topic and field the log has."""
+    import re
+
+    layout = json.loads((Path(__file__).resolve().parents[1] / "docs" /
+                         "foxglove_layout.json").read_text())
+    panels = _layout_panels(layout["layout"])
+    assert set(panels) == set(layout["configById"])
+    kinds = Counter(p.split("!")[0] for p in panels)
+    assert kinds["3D"] == 1 and kinds["Plot"] >= 2 and kinds["Table"] == 1
+    logged_topics = {m[0] for m in logged["msgs"]}
+    schemas = _json_channels(logged["path"])
+    three_d = layout["configById"]["3D!pact"]["topics"]
+    assert {Topics.SCENE, Topics.PLAN_EE, Topics.PLAN_BASE} <= set(three_d) <= logged_topics | {
+        Topics.CAMERA_IMAGE}
+    paths = []
+    for pid in panels:
+        cfg = layout["configById"][pid]
+        paths += [p["value"] for p in cfg.get("paths", [])]
+        paths += [cfg[k]["value"] for k in ("xAxisPath",) if k in cfg]
+        paths += [cfg["topicPath"]] if "topicPath" in cfg else []
+    plotted = set()
+    for path in paths:
+        m = re.fullmatch(r'(/[a-z_/]+?)(?:\{(\w+)=="(\w+)"\})?(?:\.(\w+))?', path)
+        assert m, path
+        topic, filt, value, field = m.groups()
+        assert topic in schemas, path
+        props = schemas[topic]["properties"]
+        if filt is not None:
+            assert value in props[filt]["enum"], path
+        if field is not None:
+            assert field in props, path
+            plotted.add(field)
+    assert {"utility", "ask_rate", "intent_asked", "task_asked", "step"} <= plotted
+
+
+@pytest.mark.slow
+def test_benchmark_log_mcap_gives_every_run_directory_an_mcap(tmp_path, capsys):
+    """`benchmark --log mcap`: each episode's run directory has episode.mcap with its
+    steps, which `view` lists; without the flag a sweep writes none."""
+    from pact_drake.cli.main import main
+    from pact_drake.run.run_dir import find_run_dirs
+
+    base = ["benchmark", "--methods", "No-Ask,ASK-RL", "--settings", "same_person_same_scene",
+            "--types", "1", "--days", "1", "--steps-per-day", "2", "--fidelity", "none",
+            "--no-report", "--no-progress"]
+    assert main([*base, "--out", str(tmp_path / "plain")]) == 0
+    assert not list((tmp_path / "plain").rglob("*.mcap"))
+    assert main([*base, "--out", str(tmp_path / "logged"), "--log", "mcap"]) == 0
+    runs = find_run_dirs([tmp_path / "logged"])
+    assert len(runs) == 2
+    for rd in runs:
+        msgs, _ = read_all(rd.path / "episode.mcap")
+        ends = [m[2] for m in msgs if m[0] == Topics.STEP and m[2]["event"] == "end"]
+        assert [e["step"] for e in ends] == [0, 1]
+        assert len(rd.read_record_dicts()) == 2
+    capsys.readouterr()
+    assert main(["view", str(runs[0].path)]) == 0
+    assert "episode.mcap" in capsys.readouterr().out

@@ -134,3 +134,69 @@ def test_day_recordings_hold_all_steps_of_a_day(tmp_path):
     assert [p.name for p in logger.recordings] == ["day_00.html", "day_01.html"]
     assert all(p.stat().st_size > 100_000 for p in logger.recordings)
     assert logger.mcap_path is None and not list(tmp_path.glob("*.mcap"))
+
+
+def _animation_tracks(html) -> dict[str, list]:
+    """path -> the recorded '.position' keys ({time: frame, value: xyz}) of a recording's
+    set_animation command (msgpack, base64-embedded by Meshcat's StaticHtml)."""
+    import base64
+    import re
+
+    msgpack = pytest.importorskip("msgpack")
+    text = html.read_text()
+    for blob in re.findall(r'fetch\("data:application/octet-binary;base64,([A-Za-z0-9+/=]+)"',
+                           text):
+        unpacker = msgpack.Unpacker(raw=False, strict_map_key=False)
+        unpacker.feed(base64.b64decode(blob))
+        cmd = next(unpacker)
+        if isinstance(cmd, dict) and cmd.get("type") == "set_animation":
+            return {a["path"]: next(t["keys"] for t in a["clip"]["tracks"]
+                                    if t["name"] == ".position")
+                    for a in cmd["animations"]}
+    return {}
+
+
+@pytest.fixture(scope="module")
+def kinematic_recordings(tmp_path_factory):
+    """Three recorded kinematic steps: no motion, a 1.2 s plan, a 2.4 s plan."""
+    from pact_drake.logs.episode_logger import EpisodeLogger
+    from pact_drake.sim.kinematic_playback import play_kinematically
+    from pact_drake.sim.station import build_station
+    from tests.fixtures.logged_steps import ready_trajectory
+
+    run = tmp_path_factory.mktemp("kin")
+    sc = scenario()
+    logger = EpisodeLogger(run, LoggingConfig(mcap=False, record="step"))
+    station = build_station(sc, **logger.station_kwargs())
+    logger.on_station(station)
+    q0 = station.fetch_positions()
+    for index, duration in enumerate((None, 1.2, 2.4)):
+        logger.on_step_start(index, 0, 9 + index)
+        station.set_fetch_positions(q0)
+        if duration is not None:
+            play_kinematically(station, ready_trajectory(station, duration=duration))
+        logger.on_step_end(hand_record(step=index, day=0))
+    logger.close()
+    return logger.recordings
+
+
+def test_kinematic_recordings_hold_the_motion_of_their_step(kinematic_recordings):
+    still, short, long_ = kinematic_recordings
+    texts = [p.read_bytes() for p in kinematic_recordings]
+    assert len(set(texts)) == 3
+    # Each animation frame (12.5 fps) adds the moving bodies' transforms.
+    assert still.stat().st_size < short.stat().st_size < long_.stat().st_size
+
+
+def test_kinematic_recording_animates_the_fetch_along_the_plan(kinematic_recordings):
+    _, short, long_ = kinematic_recordings
+    for html, duration in ((short, 1.2), (long_, 2.4)):
+        tracks = _animation_tracks(html)
+        base = next(keys for path, keys in tracks.items() if path.endswith("fetch/base_link"))
+        frames = [k["time"] for k in base]
+        assert frames[-1] - frames[0] == pytest.approx(duration * 12.5, abs=1.01)
+        x = [k["value"][0] for k in base]
+        # The plan's 0.3 m base move (frame 0 holds the 0.04 s sample: two samples per
+        # 0.08 s frame, the later one kept, as under physics).
+        assert 0.3 * (1 - 0.04 / duration) - 1e-6 <= x[-1] - x[0] <= 0.3 + 1e-6
+        assert len(set(np.round(x, 6))) >= duration * 10

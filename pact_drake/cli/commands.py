@@ -236,6 +236,9 @@ def add_benchmark_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--no-resume", action="store_true",
                    help="refuse existing run directories instead of resuming them")
     p.add_argument("--no-report", action="store_true", help="skip the report")
+    p.add_argument("--log", choices=("none", "mcap"), default="none",
+                   help="'mcap': write episode.mcap into every run directory, for 'view' "
+                        "(default none)")
     p.add_argument("--list", action="store_true", help="list methods and settings, then exit")
 
 
@@ -271,7 +274,8 @@ def handle_benchmark(args: argparse.Namespace) -> int:
         return 2
     print(f"{len(specs)} episodes, {protocol_steps(specs)} steps -> {args.out}")
     outcomes = run_specs(specs, args.out, workers=args.workers, ray_address=args.ray_address,
-                         resume=not args.no_resume, progress=not args.no_progress)
+                         resume=not args.no_resume, progress=not args.no_progress,
+                         log=args.log)
     failed = [o for o in outcomes if o.error]
     index = [{"run_dir": o.run_dir, "wall_time_s": o.wall_time_s, "steps": o.steps,
               "error": o.error, **o.spec.to_dict()} for o in outcomes]

@@ -122,7 +122,9 @@ class EpisodeLogger:
         self.clock = SimClock(mc.epoch_ns)
         self.log: McapLog | None = None
         if self.config.mcap:
-            self.log = McapLog(self._free_mcap_path(), mc)
+            from pact_drake.logs.event_schemas import schema_for
+
+            self.log = McapLog(self._free_mcap_path(), mc, json_schemas=schema_for)
             self._write_metadata(scenario)
         self.meshcat = meshcat
         if self.meshcat is None and self.config.uses_meshcat:
@@ -139,6 +141,7 @@ class EpisodeLogger:
         self._plans_in_step = 0
         self._recording: str | None = None  # label of the recording in progress
         self.recordings: list[Path] = []
+        self._totals = {"steps": 0, "A": 0.0, "questions": 0, "asking_steps": 0}
         self.closed = False
 
     @property
@@ -381,11 +384,26 @@ class EpisodeLogger:
                 "timings": record.timings, "errors": list(record.errors),
                 "assistance_score": record.feedback.assistance_score,
                 "physical_success": record.outcome.success_rate,
-                "questions_asked": record.questions_asked}, self._now_ns())
+                "questions_asked": record.questions_asked,
+                **self._running_metrics(record)}, self._now_ns())
             self.log.flush()
         if self.config.record == "step":
             self._stop_recording()
         self._step = None
+
+    def _running_metrics(self, record: StepRecord) -> dict[str, float | int]:
+        """Per-step ASK flags and U = sum A_t / (T + K), ASK rate over this file's steps
+        so far (docs/metrics.md; a resumed run's file starts its own sums)."""
+        totals = self._totals
+        intent, task = int(record.intent_stage.asked), int(record.task_stage.asked)
+        totals["steps"] += 1
+        totals["A"] += float(record.feedback.assistance_score)
+        totals["questions"] += int(record.questions_asked)
+        totals["asking_steps"] += int(intent or task)
+        T = totals["steps"]
+        return {"intent_asked": intent, "task_asked": task, "ask": int(intent or task),
+                "logged_steps": T, "utility": totals["A"] / (T + totals["questions"]),
+                "ask_rate": totals["asking_steps"] / T}
 
     # --- Meshcat recordings -------------------------------------------------
     def _start_recording(self, label: str) -> None:

@@ -11,9 +11,9 @@ Timestamps are SIMULATION time (:class:`SimClock`): the episode's start
 since the step began. Foxglove then shows day 2, 14:00 as such.
 
 Crash safety: chunks are small (``chunk_size``) and :meth:`McapLog.flush`
-closes the open chunk and flushes the file, so a killed process leaves a file
-that a streaming reader reads up to its last whole chunk (the summary section
-is only written by :meth:`McapLog.close`).
+closes the open chunk and flushes the file (mcap's public ``Writer.flush()``), so
+a killed process leaves a file that a streaming reader reads up to its last whole
+chunk (the summary section is only written by :meth:`McapLog.close`).
 
 This module imports no Drake: poses are given as (translation xyz, quaternion
 wxyz) pairs (:data:`Pose`).
@@ -22,9 +22,10 @@ wxyz) pairs (:data:`Pose`).
 from __future__ import annotations
 
 import json
+import math
 import os
 import time
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from importlib import metadata as _metadata
 from pathlib import Path
@@ -341,11 +342,14 @@ class McapLog:
     """An MCAP file of Foxglove protobuf channels and JSON event channels.
 
     Protobuf schemas are registered through ``mcap_protobuf.schema.register_schema``
-    (a FileDescriptorSet per message type); JSON channels use a permissive
-    ``jsonschema`` schema. ``flush()`` ends the open chunk and flushes the file.
+    (a FileDescriptorSet per message type). A JSON topic gets the ``jsonschema`` schema
+    ``json_schemas`` gives it (topic -> (name, encoded schema), e.g.
+    :func:`pact_drake.logs.event_schemas.schema_for`), else an open object schema.
+    ``flush()`` ends the open chunk and flushes the file.
     """
 
-    def __init__(self, path: str | Path, config: McapConfig | None = None) -> None:
+    def __init__(self, path: str | Path, config: McapConfig | None = None, *,
+                 json_schemas: Callable[[str], tuple[str, bytes]] | None = None) -> None:
         self.config = config or McapConfig()
         if self.config.compression not in _COMPRESSION:
             raise ValueError(f"McapConfig.compression '{self.config.compression}' is not one of "
@@ -358,7 +362,8 @@ class McapLog:
         self._writer.start(profile="", library="pact-drake mcap_log")
         self._channels: dict[str, tuple[int, str]] = {}  # topic -> (channel id, type name)
         self._proto_schemas: dict[str, int] = {}
-        self._json_schema: int | None = None
+        self._json_schemas = json_schemas
+        self._json_schema_ids: dict[str, int] = {}  # schema name -> id
         self._sequence: dict[str, int] = {}
         self.messages = 0
         self.closed = False
@@ -390,12 +395,14 @@ class McapLog:
 
     def _json_channel(self, topic: str) -> int:
         def make() -> int:
-            if self._json_schema is None:
-                self._json_schema = self._writer.register_schema(
-                    name="pact.Event", encoding=SchemaEncoding.JSONSchema, data=_JSON_SCHEMA)
+            name, data = (self._json_schemas(topic) if self._json_schemas is not None
+                          else ("pact.Event", _JSON_SCHEMA))
+            if name not in self._json_schema_ids:
+                self._json_schema_ids[name] = self._writer.register_schema(
+                    name=name, encoding=SchemaEncoding.JSONSchema, data=data)
             return self._writer.register_channel(topic=topic,
                                                  message_encoding=MessageEncoding.JSON,
-                                                 schema_id=self._json_schema)
+                                                 schema_id=self._json_schema_ids[name])
 
         return self._channel(topic, "json", make)
 
@@ -415,8 +422,12 @@ class McapLog:
                   log_time_ns)
 
     def write_json(self, topic: str, payload: Any, log_time_ns: int) -> None:
-        """Write ``payload`` (dataclasses allowed: world.to_jsonable) as JSON on ``topic``."""
-        data = json.dumps(to_jsonable(payload), sort_keys=True, default=_json_default)
+        """Write ``payload`` (dataclasses allowed: world.to_jsonable) as JSON on ``topic``.
+
+        NaN and infinities become ``null`` (JSON has no such numbers; Foxglove's parser
+        rejects them)."""
+        data = json.dumps(_finite(to_jsonable(payload)), sort_keys=True, allow_nan=False,
+                          default=_json_default)
         self._add(topic, self._json_channel(topic), data.encode(), log_time_ns)
 
     def add_metadata(self, name: str, data: Mapping[str, Any]) -> None:
@@ -429,12 +440,7 @@ class McapLog:
         """End the open chunk and push everything to the file."""
         if self.closed:
             return
-        # mcap's Writer has no public "end chunk now"; its name-mangled private method
-        # does exactly that. Without it, small chunks still bound what a kill loses.
-        finalize = getattr(self._writer, "_Writer__finalize_chunk", None)
-        if finalize is not None:
-            finalize()
-        self._file.flush()
+        self._writer.flush()  # mcap >= 1.5: ends the open chunk, flushes the stream
         if self.config.fsync:
             os.fsync(self._file.fileno())
 
@@ -457,10 +463,24 @@ class McapLog:
         self.close()
 
 
+def _finite(obj: Any) -> Any:
+    """``obj`` with every non-finite float (also numpy's) replaced by None."""
+    if isinstance(obj, float) or (hasattr(obj, "dtype") and getattr(obj, "ndim", 1) == 0):
+        value = float(obj) if hasattr(obj, "dtype") and obj.dtype.kind == "f" else obj
+        return None if isinstance(value, float) and not math.isfinite(value) else value
+    if isinstance(obj, dict):
+        return {k: _finite(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_finite(v) for v in obj]
+    if hasattr(obj, "tolist"):
+        return _finite(obj.tolist())
+    return obj
+
+
 def _json_default(obj: Any) -> Any:
     """numpy scalars and arrays, paths, anything else as its repr."""
     if hasattr(obj, "tolist"):
-        return obj.tolist()
+        return _finite(obj.tolist())
     if isinstance(obj, Path):
         return str(obj)
     return repr(obj)

@@ -9,6 +9,10 @@ simulated time of each tick (``SimClock``):
 * ``/joint_states`` (``foxglove.JointStates``): the Fetch's q and v from its state;
 * ``/person/joint_states``: the person's 18-vector pose (x, y, z, yaw, joints).
 
+A forced publish (kinematic fidelity publishes every sample of a trajectory it steps
+through, :mod:`pact_drake.sim.kinematic_playback`) writes the same topics at the same
+simulated-time rate.
+
 :func:`scene_entities` turns the SceneGraph's illustration geometry (boxes,
 cylinders, spheres, capsules, ellipsoids) of every body and of the person into
 frame-locked ``foxglove.SceneEntity`` messages for ``/scene``.
@@ -212,8 +216,10 @@ class McapStreamSystem(LeafSystem):
         self._tf_ticks = max(1, int(round(self.config.tf_period_s / self._period())))
         self._joint_ticks = max(1, int(round(self.config.joint_period_s / self._period())))
         self._tick = 0
+        self._last_write = {"tf": -np.inf, "joints": -np.inf}  # context times written
         self.busy_s = 0.0  # wall time spent writing (for the overhead benchmark)
         self.DeclarePeriodicPublishEvent(self._period(), 0.0, self._on_publish)
+        self.DeclareForcedPublishEvent(self._on_forced_publish)
 
     def _period(self) -> float:
         return min(self.config.tf_period_s, self.config.joint_period_s)
@@ -229,10 +235,38 @@ class McapStreamSystem(LeafSystem):
             self.busy_s += time.perf_counter() - started
         return EventStatus.Succeeded()
 
+    def _on_forced_publish(self, context: Context) -> EventStatus:
+        """A forced publish (kinematic fidelity steps the station through a trajectory
+        and publishes each sample, sim.kinematic_playback): write what the periodic
+        event would have written, ``/tf`` and ``/joint_states`` once per period of
+        simulated time (on the first sample in each new period)."""
+        if self.active and self.log is not None and not self.log.closed:
+            started = time.perf_counter()
+            t = context.get_time()
+            tf = self._due("tf", t, self.config.tf_period_s)
+            joints = self._due("joints", t, self.config.joint_period_s)
+            if tf or joints:
+                self.write(context, tf=tf, joints=joints)
+            self.busy_s += time.perf_counter() - started
+        return EventStatus.Succeeded()
+
+    def _due(self, kind: str, t: float, period: float) -> bool:
+        """Whether ``t`` is in a later period than the last write of ``kind`` (or the
+        clock went back, as after a restore)."""
+        last = self._last_write[kind]
+        if t < last - 1e-9:
+            return True
+        return bool(np.floor(t / period + 1e-6) > np.floor(last / period + 1e-6))
+
     def write(self, context: Context, *, tf: bool = True, joints: bool = True,
               static: bool = False) -> None:
         """Write the current poses (and welded bodies' when ``static``) now."""
-        t_ns = self.clock.ns(context.get_time())
+        t = context.get_time()
+        t_ns = self.clock.ns(t)
+        if tf or static:
+            self._last_write["tf"] = t
+        if joints:
+            self._last_write["joints"] = t
         person = None
         if self.config.log_person and self.get_input_port(2).HasValue(context):
             person = self.get_input_port(2).Eval(context)
