@@ -53,7 +53,7 @@ from pact_drake.scenario import load_scenario
 from pact_drake.seeding import derive_seed
 from pact_drake.sim.execution import AssistanceExecutor, build_assistance_station
 from pact_drake.world import CollaborationType, Goal
-from planners.feasibility import reach_map
+from planners.feasibility import check_goal_feasible, reach_map
 from planners.grasp_geometry import footprint_radius, free_sides, grasp_candidates
 
 PLACE_MARGIN = 0.05  # PlanningConfig.place_edge_margin_m
@@ -173,21 +173,48 @@ def _reset_objects(station) -> None:
             station.set_object_pose(oid, X)
 
 
+def check_all(goals) -> dict[str, list]:
+    """The feasibility check of every goal on its scene's catalog (the reach maps built
+    first and timed apart): time per goal, the declined goals with their reasons."""
+    kinds = load_object_kinds()
+    out: dict[str, list] = defaultdict(list)
+    catalogs = {}
+    for scene, goal in tqdm(goals, desc="feasibility check"):
+        if scene not in catalogs:
+            catalogs[scene] = load_scene(scene)
+            t0 = time.perf_counter()
+            reach_map(catalogs[scene]).build()
+            out["reach_map_s"].append(time.perf_counter() - t0)
+        t0 = time.perf_counter()
+        verdict = check_goal_feasible(catalogs[scene], kinds, goal)
+        out["check_s"].append(time.perf_counter() - t0)
+        if not verdict.feasible:
+            label = f"{scene}:{goal.object_id}->{goal.receptacle}: {verdict.reason}"
+            out["declined"].append((verdict.code, label))
+            out["declined_goals"].append((scene, goal))
+    return out
+
+
 def run(fidelity: str, goals, seed: int, overrides: list[str],
-        verify_declined: int = 0) -> dict[str, list]:
+        verify: list | None = None) -> dict[str, list]:
+    """Every goal through the executor (which checks it first); then the ``verify``
+    goals (declined ones) with the check off: would the planner have done them?"""
     stats: dict[str, list] = defaultdict(list)
     by_scene = defaultdict(list)
     for scene, goal in goals:
         by_scene[scene].append(goal)
-    bar = tqdm(total=len(goals), desc=fidelity)
-    for scene, scene_goals in by_scene.items():
+    to_verify = defaultdict(list)
+    for scene, goal in verify or ():
+        to_verify[scene].append(goal)
+    bar = tqdm(total=len(goals) + len(verify or ()), desc=fidelity)
+    for scene in sorted(set(by_scene) | set(to_verify)):
+        scene_goals = by_scene[scene]
         scenario = load_scenario("default", [f"station.scene={scene}", *overrides])
         station = build_assistance_station(scenario)
         t0 = time.perf_counter()
         reach_map(station.catalog, scenario.planning).build()
         stats["reach_map_s"].append(time.perf_counter() - t0)
         executor = AssistanceExecutor(station, scenario.planning, seed, fidelity)
-        declined = []
         for goal in scene_goals:
             _reset_objects(station)
             t0 = time.perf_counter()
@@ -199,7 +226,6 @@ def run(fidelity: str, goals, seed: int, overrides: list[str],
             label = f"{scene}:{goal.object_id}->{goal.receptacle}"
             if out.reason == "declined":
                 stats["declined"].append((out.feasibility, f"{label}: {out.feasibility_reason}"))
-                declined.append(goal)
                 bar.update(1)
                 continue
             stats["success"].append(float(out.success))
@@ -219,11 +245,12 @@ def run(fidelity: str, goals, seed: int, overrides: list[str],
         stats["collision_check_s"].append(executor.world.check_time_s)
         # Would the planner have done the declined goals? (the check off)
         executor.check_feasibility = False
-        for goal in declined[: max(0, verify_declined - len(stats["verified"]))]:
+        for goal in to_verify[scene]:
             _reset_objects(station)
             out = executor.execute_goal(goal)
             stats["verified"].append(
                 (out.success, f"{scene}:{goal.object_id}->{goal.receptacle}: {out.reason}"))
+            bar.update(1)
     bar.close()
     return stats
 
@@ -238,7 +265,7 @@ def _table(results: dict[str, dict], fidelities: list[str]) -> None:
         ("trajectory duration (s)", "trajectory_s"),
         ("physics real-time factor", "rtf"),
         ("wall time per pick-and-place (s)", "wall_s"),
-        ("feasibility check per goal (ms)", "check_ms"),
+        ("executor's feasibility check per goal (ms)", "check_ms"),
     ]
     print(f"{'metric':44s}" + "".join(f"{f + ' median':>18s}{f + ' p95':>16s}"
                                      for f in fidelities))
@@ -273,23 +300,31 @@ def _classes(results: dict[str, dict], fidelities: list[str]) -> None:
     for f in fidelities:
         declined = results[f].get("declined", [])
         n = len(results[f]["reason"])
-        print(f"\n{f}: {len(declined)} of {n} goals declined as infeasible "
-              f"({100 * len(declined) / n:.1f}%)")
-        for code in sorted({c for c, _ in declined}):
-            items = [r for c, r in declined if c == code]
-            print(f"  {code}: {len(items)}")
-            for r in sorted(set(items)):
-                print(f"    {items.count(r)} x {r}")
+        print(f"{f}: {len(declined)} of these {n} goals declined by the executor's check")
         verified = results[f].get("verified", [])
         if verified:
             done = sum(ok for ok, _ in verified)
-            print(f"  planner with the check off, on {len(verified)} declined goals: "
+            print(f"  the planner with the check off, on {len(verified)} declined goals: "
                   f"{done} succeeded")
             for ok, r in verified:
                 print(f"    {'SUCCESS' if ok else 'failed '} {r}")
-        maps = results[f].get("reach_map_s", [])
-        if maps:
-            print(f"  reach maps: {len(maps)} scenes, {np.median(maps):.2f} s median to build")
+
+
+def _declines(checked: dict[str, list], total: int) -> None:
+    """The feasibility check over all goals: time per goal, declines by class and reason."""
+    declined = checked["declined"]
+    times = [1000 * t for t in checked["check_s"]]
+    maps = checked["reach_map_s"]
+    print(f"\nfeasibility check of all {total} goals: {pct(times, 50):.2f} ms median, "
+          f"{pct(times, 95):.2f} ms p95, {max(times):.1f} ms max per goal (reach maps: "
+          f"{len(maps)} scenes, {np.median(maps):.2f} s median to build, once per scene)")
+    share = 100 * len(declined) / total
+    print(f"declined as infeasible: {len(declined)} of {total} ({share:.1f}%)")
+    for code in sorted({c for c, _ in declined}):
+        items = [r for c, r in declined if c == code]
+        print(f"  {code}: {len(items)}")
+        for r in sorted(set(items)):
+            print(f"    {items.count(r)} x {r}")
 
 
 def main() -> None:
@@ -302,7 +337,8 @@ def main() -> None:
     parser.add_argument("--fidelity", default="both", choices=["both", "physics", "kinematic"])
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--verify-declined", type=int, default=20,
-                        help="run the planner (check off) on up to this many declined goals")
+                        help="run the planner (check off) on up to this many declined goals "
+                             "(of all goals, drawn from the seed)")
     parser.add_argument("--set", action="append", default=[], metavar="SECTION.FIELD=VALUE",
                         help="scenario override, e.g. planning.arm_time_limit_s=30")
     args = parser.parse_args()
@@ -313,14 +349,17 @@ def main() -> None:
         everything = needs_goals(args.seed)
         total = len(everything)
         goals = sample(everything, args.count or 0, args.seed)
+    checked = check_all(goals if args.goals == "feasible" else everything)
+    verify = sample(checked["declined_goals"], args.verify_declined, args.seed) \
+        if args.verify_declined > 0 else []
     fidelities = ["kinematic", "physics"] if args.fidelity == "both" else [args.fidelity]
-    results = {f: run(f, goals, args.seed, args.set, args.verify_declined)
-               for f in fidelities}
+    results = {f: run(f, goals, args.seed, args.set, verify) for f in fidelities}
     print(f"\n{len(goals)} {args.goals} goals (of {total}) across "
           f"{len({s for s, _ in goals})} scenes, seed {args.seed}"
           + (f", overrides {' '.join(args.set)}" if args.set else ""))
     _table(results, fidelities)
     _classes(results, fidelities)
+    _declines(checked, len(checked["check_s"]))
     for f in fidelities:
         checks = sum(results[f]["collision_checks"])
         seconds = sum(results[f]["collision_check_s"])

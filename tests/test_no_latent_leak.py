@@ -79,8 +79,9 @@ def observe(need: Need, day: int, hour: int) -> Observation:
 
 def test_act_signature_takes_no_need():
     sig = inspect.signature(Robot.act)
+    # feasibility: the embodiment's check of a goal against the catalog (Goal, SceneCatalog).
     assert list(sig.parameters) == ["self", "observation", "catalog", "ask", "budget",
-                                    "person_label"]
+                                    "person_label", "feasibility"]
     hints = typing.get_type_hints(Robot.act)
     for name, hint in hints.items():
         assert "Need" not in repr(hint), name

@@ -35,7 +35,12 @@ random stream is derived from ``random_seed`` and the step's day and index).
 
 Failures. An exception in a component (planning, execution, robot, judge)
 is caught, written to ``StepRecord.errors`` (``"phase: Type: message"``)
-and the episode goes on with an empty result for that phase.
+and the episode goes on with an empty result for that phase. A goal the executor
+declines as infeasible (its feasibility check, :mod:`planners.feasibility`) is no
+error: its GoalOutcome says ``declined`` with the check's reason, and it counts
+against physical success. In the station fidelities the robot runs the same check
+(``Embodiment.goal_check``, on its scene catalog) on its inferred goals before it
+decides to ask.
 """
 
 from __future__ import annotations
