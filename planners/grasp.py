@@ -8,6 +8,16 @@ solved by Drake IK and accepted only if collision-free in the planning world.
 (away from other objects, under its clearance), with standoff poses on its
 accessible sides, and solves pre-place, place and retreat.
 
+Both searches go in two bounded tiers. The first is the cheap one that
+usually works: standoffs lined up with the target (small lateral offsets) and,
+for a place, spots near an accessible edge. When it fails, the second widens
+it with its own IK budget: standoffs farther to the side (the person may stand
+where the robot would), and for a place the whole free surface
+(planners.surface.SurfaceMap: oriented footprints of the objects and the
+person's body, several yaws). What the second tier did is said in
+``GraspPlanner.notes``. Flat objects are grasped with the finger padding
+lowered near their support (planners.finger_padding).
+
 Under a shelf board the hand and the held object move in and out as chains of
 short straight joint motions (``_slide_out``): the open hand comes in from in
 front of the shelf, the lifted object slides out past the front edge, a placed
@@ -21,15 +31,15 @@ from __future__ import annotations
 import contextlib
 import math
 from collections.abc import Iterator
-from dataclasses import dataclass
 
 import numpy as np
 from pydrake.math import RigidTransform, RollPitchYaw
 
-from pact_drake.catalog import receptacle_under, world_to_surface
+from pact_drake.catalog import receptacle_under
 from pact_drake.world import ObjectKind, Receptacle
 from planners.collision import _FAR_AWAY, PlanningWorld
 from planners.config import PlanningConfig
+from planners.finger_padding import fine_fingers
 from planners.grasp_geometry import (
     GraspCandidate,
     depth_inside,
@@ -37,13 +47,16 @@ from planners.grasp_geometry import (
     free_sides,
     grasp_candidates,
     offset_pose,
+    place_yaws,
     standoff_poses,
     top_grasp_fits,
     within_reach,
-    yaw_of,
 )
+from planners.grasp_plans import GraspFailure, PickPlan, PlacePlan
 from planners.ik import FetchIK
 from planners.ompl_util import path_valid
+from planners.person_check import person_blocks
+from planners.surface import SurfaceMap, edge_band_spots
 
 LEVEL_WRIST_BAND = 0.04  # wrist height band around the grasp frame under a board (m)
 MAX_SHORT_MOTION_RAD = 1.0  # most any arm joint may turn in a 10 cm straight motion
@@ -52,55 +65,9 @@ PLACE_TRIES_AFTER_FALLBACK = 6  # placements tried for full slides once a fallba
 SLIDE_STEP_M = 0.1  # Cartesian step of the straight chains in and out under a shelf board
 INSERT_MARGIN_M = 0.04  # the held object (the fingertips) clears the shelf's edge by this
 FINGERTIP_REACH_M = 0.03  # fingertips ahead of the grasp frame
-
-
-class GraspFailure(RuntimeError):
-    """No collision-free grasp or place configuration; ``reason`` for the Outcome."""
-
-    def __init__(self, reason: str, message: str) -> None:
-        self.reason = reason
-        super().__init__(message)
-
-
-@dataclass
-class PickPlan:
-    object_id: str
-    candidate: GraspCandidate
-    base: np.ndarray  # x, y, yaw
-    q_pregrasp: np.ndarray
-    approach: np.ndarray  # (k, n) Fetch q's from after q_pregrasp to the grasp, straight steps
-    q_lift: np.ndarray
-    X_WO: RigidTransform
-    # Under a shelf board: Fetch q's sliding the lifted object out past the front edge.
-    extraction: np.ndarray | None = None
-
-    @property
-    def q_grasp(self) -> np.ndarray:
-        return self.approach[-1]
-
-    @property
-    def X_GO(self) -> RigidTransform:
-        return self.candidate.X_OG.inverse()
-
-
-@dataclass
-class PlacePlan:
-    receptacle: str
-    base: np.ndarray
-    X_WO: RigidTransform  # where the object is released (slightly above the surface)
-    q_preplace: np.ndarray
-    q_place: np.ndarray
-    retreat: np.ndarray  # (k, n) Fetch q's backing the open hand away, straight steps
-    # Under a shelf board: Fetch q's from outside the shelf (first row, where the
-    # arm planner goes) in straight steps to just before q_preplace.
-    insertion: np.ndarray | None = None
-    # False when the insertion or the retreat under a board stops short of the edge.
-    slides_complete: bool = True
-
-    @property
-    def q_retreat(self) -> np.ndarray:
-        """Where the arm ends after the release."""
-        return self.retreat[-1]
+LATERALS_M = (0.0, -0.15, 0.15, -0.3, 0.3)  # standoff offsets along a side, first tier
+WIDE_LATERALS_M = (-0.45, 0.45, -0.6, 0.6)  # second tier (the person may stand in front)
+FREE_SPOTS = 10  # whole-surface spots tried by a placement's second tier
 
 
 class GraspPlanner:
@@ -116,6 +83,8 @@ class GraspPlanner:
         self.model = self.ik.model
         self.ik_budget = 0
         self.seed_postures: list[np.ndarray] = []  # first IK seeds of the current pick/place
+        self.notes: list[str] = []  # what the second tiers did, for the GoalPlan
+        self.skip_bases: list[np.ndarray] = []  # place standoffs not to use again
 
     # -------------------------------------------------------------- helpers
 
@@ -180,11 +149,11 @@ class GraspPlanner:
             yield
 
     def _standoffs(
-        self, rec: Receptacle, p_target: np.ndarray, posture: np.ndarray | None = None
+        self, rec: Receptacle, p_target: np.ndarray, posture: np.ndarray | None = None,
+        laterals: tuple[float, ...] = LATERALS_M,
     ) -> list[np.ndarray]:
         """Free standoffs, on the accessible sides first, then (fallback) the others."""
         names = tuple(sd.name for sd in free_sides(self.world.catalog, rec))
-        laterals = (0.0, -0.15, 0.15, -0.3, 0.3)
         dist = self.config.standoff_distances
         cands = standoff_poses(rec, p_target, dist, laterals, names) if names else []
         others = tuple(n for n in ("+x", "-x", "+y", "-y") if n not in names)
@@ -232,6 +201,7 @@ class GraspPlanner:
         object_id: str,
         target: Receptacle | None = None,
         arriving: np.ndarray | None = None,
+        skip_bases: list[np.ndarray] = (),
     ) -> PickPlan:
         """Standoff and configurations to pick ``object_id`` from where it is now.
 
@@ -239,6 +209,8 @@ class GraspPlanner:
         a top grasp cannot set the object down under a board. ``arriving`` (a
         Fetch q) is the arm posture the robot comes in with: the first IK seed,
         so the grasp tends to lie on its branch (a shorter arm motion).
+        ``skip_bases``: standoffs already tried (the motion to them failed): none
+        within 5 cm of them is used.
         """
         self.seed_postures = [] if arriving is None else [np.asarray(arriving, float)]
         w = self.world
@@ -253,11 +225,7 @@ class GraspPlanner:
                 "unreachable",
                 f"object '{object_id}' on '{rec.id}' at {p_WO[2]:.2f} m is above the arm's reach",
             )
-        standoffs = self._standoffs(rec, p_WO)
-        if not standoffs:
-            raise GraspFailure("unreachable", f"no free standoff pose next to '{rec.id}'")
         lift = self.lift_height(kind, rec)
-        self.ik_budget = self.config.ik_budget
         candidates = self._ordered_candidates(kind, rec)
         groups = [candidates]
         if target is not None and target.clearance is not None:
@@ -267,15 +235,49 @@ class GraspPlanner:
                 [c for c in candidates if not c.is_top],
                 [c for c in candidates if c.is_top and top_grasp_fits(kind, target)],
             ]
-        for group in groups:
-            for base in standoffs[: self.config.max_standoffs]:
-                plan = self._pick_from(object_id, group, base, X_WO, lift, rec)
-                if plan is not None:
-                    return plan
-                if self.ik_budget <= 0:
-                    break
+        any_standoff = False
+        for laterals in (LATERALS_M, WIDE_LATERALS_M):  # the second tier: farther aside
+            standoffs = [
+                b for b in self._standoffs(rec, p_WO, laterals=laterals)
+                if all(np.linalg.norm(b[:2] - np.asarray(s)[:2]) > 0.05 for s in skip_bases)
+            ][: self.config.max_standoffs]
+            any_standoff = any_standoff or bool(standoffs)
+            self.ik_budget = self.config.ik_budget
+            for group in groups:
+                for base in standoffs:
+                    plan = self._pick_from(object_id, group, base, X_WO, lift, rec)
+                    if plan is not None:
+                        if laterals is WIDE_LATERALS_M:
+                            self._note_wide("pick", object_id, rec, p_WO, base)
+                        return plan
+                    if self.ik_budget <= 0:
+                        break
+        self._raise_if_person_blocks(rec, p_WO, f"picking '{object_id}'")
+        if not any_standoff:
+            raise GraspFailure("unreachable", f"no free standoff pose next to '{rec.id}'")
         raise GraspFailure(
             "no_ik", f"no collision-free grasp of '{object_id}' on '{rec.id}' from any standoff"
+        )
+
+    def _raise_if_person_blocks(self, rec: Receptacle, p: np.ndarray, doing: str) -> None:
+        """GraspFailure("person_in_the_way") when the person stands at the best standoffs."""
+        if person_blocks(self.world, self.config, rec, p, self.stowed_at):
+            raise GraspFailure(
+                "person_in_the_way",
+                f"the person stands where the robot must work at '{rec.id}' ({doing}) and "
+                "no other standoff works: the goal waits for the person to move away",
+            )
+
+    def _note_wide(self, what: str, object_id: str, rec: Receptacle, p: np.ndarray, base) -> None:
+        """Say that a second-tier standoff was used, and whether the person was the cause."""
+        why = (
+            "the person stands at the usual standoffs"
+            if person_blocks(self.world, self.config, rec, p, self.stowed_at)
+            else "no usual standoff worked"
+        )
+        self.notes.append(
+            f"{what} '{object_id}' at '{rec.id}' from another standoff "
+            f"({base[0]:.2f}, {base[1]:.2f}): {why}"
         )
 
     def _pick_from(self, object_id, candidates, base, X_WO, lift, rec) -> PickPlan | None:
@@ -288,7 +290,8 @@ class GraspPlanner:
                 continue
             if not within_reach(base, X_WG.translation()):
                 continue
-            plan = self._try_pick(object_id, cand, base, X_WO, X_WG, approach_W, lift, rec)
+            with fine_fingers(self.world, cand.flat):
+                plan = self._try_pick(object_id, cand, base, X_WO, X_WG, approach_W, lift, rec)
             if plan is not None or self.ik_budget <= 0:
                 return plan
         return None
@@ -371,91 +374,12 @@ class GraspPlanner:
     def sample_placements(
         self, rec: Receptacle, kind: ObjectKind, exclude: str, count: int
     ) -> list[np.ndarray]:
-        """Object centre positions on the free part of ``rec``'s surface (S-frame xy -> W)."""
-        w = self.world
-        radius = footprint_radius(kind)
-        margin = radius + self.config.place_edge_margin_m
-        hx, hy = rec.extent[0] / 2 - margin, rec.extent[1] / 2 - margin
-        if hx < 0 or hy < 0:
-            return []
-        if rec.clearance is not None and rec.clearance < kind.size[2] + 0.03:
-            return []
-        others = []
-        for o in w.catalog.objects:
-            if o.id == exclude:
-                continue
-            p = w.object_pose(o.id).translation()
-            ok = w.kinds[o.kind]
-            r_other = 0.5 * math.hypot(ok.size[0], ok.size[1])
-            u, v = world_to_surface(rec, (p[0], p[1]))
-            if (
-                abs(p[2] - rec.center[2]) < 0.5
-                and abs(u) < rec.extent[0]
-                and abs(v) < rec.extent[1]
-            ):
-                others.append((np.array(p[:2]), r_other))
-        c, s = math.cos(rec.yaw), math.sin(rec.yaw)
-        z = rec.center[2] + kind.size[2] / 2 + self.config.place_drop_m
-        out = []
-        for u, v in self._spot_candidates(rec, hx, hy, margin, count * 4):
-            xy = np.array(rec.center[:2]) + np.array([c * u - s * v, s * u + c * v])
-            if all(
-                np.linalg.norm(xy - p) > r + radius + self.config.object_clearance_m
-                for p, r in others
-            ):
-                out.append(np.array([xy[0], xy[1], z]))
-            if len(out) >= count:
-                break
-        return out
-
-    def _spot_candidates(
-        self, rec: Receptacle, hx: float, hy: float, margin: float, count: int
-    ) -> list[tuple[float, float]]:
-        """Surface-frame (u, v) spots within ``place_edge_reach_m`` of an accessible edge.
-
-        For each accessible side (scene_rules.accessible_sides; all four when
-        the receptacle has none) the spots lie in the band between the edge
-        margin and the reach depth: first the band's middle in line with the
-        side's centre, then random spots in the bands (from the planner's rng),
-        then a regular grid over the bands.
-        """
-        half = (rec.extent[0] / 2, rec.extent[1] / 2)
-        lim = (hx, hy)
-        sides = free_sides(self.world.catalog, rec) or None
-        names = [sd.name for sd in sides] if sides else ["+x", "-x", "+y", "-y"]
-        bands = []
-        for name in names:
-            axis = 0 if name[1] == "x" else 1
-            sign = 1.0 if name[0] == "+" else -1.0
-            inner = half[axis] - margin  # nearest the edge the object may be
-            outer = max(-lim[axis], half[axis] - self.config.place_edge_reach_m)
-            lo, hi = min(outer, inner), inner
-            other = 1 - axis
-            bands.append((axis, sign, lo, hi, lim[other]))
-        spots: list[tuple[float, float]] = []
-
-        def spot(axis: int, sign: float, depth: float, along: float) -> tuple[float, float]:
-            uv = [0.0, 0.0]
-            uv[axis] = sign * depth
-            uv[1 - axis] = along
-            return float(uv[0]), float(uv[1])
-
-        for axis, sign, lo, hi, _ in bands:
-            spots.append(spot(axis, sign, 0.5 * (lo + hi), 0.0))
-        for _ in range(count):
-            axis, sign, lo, hi, along_lim = bands[int(self.rng.integers(len(bands)))]
-            spots.append(
-                spot(axis, sign, self.rng.uniform(lo, hi), self.rng.uniform(-along_lim, along_lim))
-            )
-        # A regular grid over the bands last: finds the gaps on a crowded surface.
-        for axis, sign, lo, hi, along_lim in bands:
-            for depth in np.linspace(hi, lo, 5):
-                for along in np.linspace(-along_lim, along_lim, 9):
-                    spots.append(spot(axis, sign, float(depth), float(along)))
-        return spots
+        """Object centre positions near an accessible edge of ``rec`` (surface.edge_band_spots)."""
+        return edge_band_spots(self.world, self.config, rec, kind, exclude, count, self.rng)
 
     def plan_place(
-        self, pick: PickPlan, receptacle_id: str, carry: np.ndarray | None = None
+        self, pick: PickPlan, receptacle_id: str, carry: np.ndarray | None = None,
+        skip_bases: list[np.ndarray] = (),
     ) -> PlacePlan:
         """Standoff and configurations to set the held object down on ``receptacle_id``.
 
@@ -463,7 +387,9 @@ class GraspPlanner:
         ``carry`` (a Fetch q) is the posture the robot arrives in: standoffs
         where it (with the object) collides are skipped. Without it the
         stowed robot alone is checked. ``carry`` is also the first IK seed.
+        ``skip_bases``: standoffs already tried (the motion to them failed).
         """
+        self.skip_bases = [np.asarray(b, float) for b in skip_bases]
         w = self.world
         self.seed_postures = [] if carry is None else [np.asarray(carry, float)]
         rec = w.catalog.receptacle(receptacle_id)
@@ -473,51 +399,83 @@ class GraspPlanner:
                 "unreachable",
                 f"receptacle '{rec.id}' at {rec.center[2]:.2f} m is above the arm's reach",
             )
-        spots = self.sample_placements(rec, kind, pick.object_id, self.config.place_samples)
-        if not spots:
+        first = self.sample_placements(rec, kind, pick.object_id, self.config.place_samples)
+        plan = self._place_tier(pick, rec, [(p, []) for p in first], carry, None, (LATERALS_M,))
+        if plan is not None:
+            return plan
+        # Second tier: the whole free surface, several yaws, standoffs farther aside too.
+        smap = SurfaceMap(w, self.config, rec, kind, pick.object_id)
+        spots = smap.free_spots(self.rng, FREE_SPOTS)
+        plan = self._place_tier(
+            pick, rec, spots, carry, smap.fits, (LATERALS_M, WIDE_LATERALS_M)
+        )
+        if plan is not None:
+            p = plan.X_WO.translation()
+            why = (
+                "the person stands at the usual standoffs"
+                if person_blocks(w, self.config, rec, plan.X_WO.translation(), self.stowed_at)
+                else "no spot near its edge worked"
+            )
+            self.notes.append(
+                f"place '{pick.object_id}' on '{rec.id}' at ({p[0]:.2f}, {p[1]:.2f}) found by "
+                f"the whole-surface search ({why})"
+            )
+            return plan
+        if not first and not spots:
             raise GraspFailure("unreachable", f"no free spot for '{pick.object_id}' on '{rec.id}'")
-        cand = pick.candidate
+        centre = np.array([*rec.center[:2], rec.center[2]])
+        self._raise_if_person_blocks(rec, centre, f"placing '{pick.object_id}'")
+        raise GraspFailure(
+            "no_ik", f"no collision-free placement of '{pick.object_id}' on '{rec.id}'"
+        )
+
+    def _place_tier(
+        self, pick: PickPlan, rec: Receptacle, spots: list[tuple[np.ndarray, list[float]]],
+        carry: np.ndarray | None, fits, lateral_sets: tuple[tuple[float, ...], ...],
+    ) -> PlacePlan | None:
+        """The first placement over ``spots`` (p_WO, extra yaws) with its own IK budget.
+
+        Standoffs per spot come from ``lateral_sets`` in turn (computed when the spot is
+        reached); ``fits(p_WO, yaw)`` (None: any yaw) filters the object's yaws. Under a
+        board, a placement whose slides in and out stop short of the shelf's edge (the
+        arm planner must then thread the object in) is kept as a fallback while a few
+        more tries look for one that clears the edge.
+        """
+        kind = self.world.kinds[self.world.catalog.object(pick.object_id).kind]
         lift = self.lift_height(kind, rec)
         self.ik_budget = self.config.ik_budget
-        # Standoffs per spot, best spot-standoff pairs first.
-        if carry is not None:
-            per_spot = [self._standoffs(rec, p, carry)[: self.config.max_standoffs] for p in spots]
-        else:
-            with self.robot_only():
-                per_spot = [self._standoffs(rec, p)[: self.config.max_standoffs] for p in spots]
-        # Under a board, a placement whose slides in and out stop short of the shelf's
-        # edge (the arm planner must then thread the object in) is kept as a fallback
-        # while a few more tries look for one that clears the edge.
         fallback, tries_left = None, PLACE_TRIES_AFTER_FALLBACK
-        for p_WO, standoffs in zip(spots, per_spot, strict=True):
-            for base in standoffs:
-                plan = self._try_place(pick, rec, cand, base, p_WO, lift)
+        for p_WO, yaws in spots:
+            standoffs = []
+            for laterals in lateral_sets:
+                if carry is not None:
+                    standoffs += self._standoffs(rec, p_WO, carry, laterals)
+                else:
+                    with self.robot_only():
+                        standoffs += self._standoffs(rec, p_WO, laterals=laterals)
+            standoffs = [
+                b for b in standoffs
+                if all(np.linalg.norm(b[:2] - s[:2]) > 0.05 for s in self.skip_bases)
+            ]
+            for base in standoffs[: self.config.max_standoffs]:
+                plan = self._try_place(pick, rec, pick.candidate, base, p_WO, lift, fits, yaws)
                 if plan is not None and plan.slides_complete:
                     return plan
                 fallback = fallback or plan
                 tries_left -= fallback is not None
                 if self.ik_budget <= 0 or tries_left <= 0:
-                    break
-            if self.ik_budget <= 0 or tries_left <= 0:
-                break
-        if fallback is not None:
-            return fallback
-        raise GraspFailure(
-            "no_ik", f"no collision-free placement of '{pick.object_id}' on '{rec.id}'"
-        )
+                    return fallback
+        return fallback
 
-    def _place_yaws(self, cand: GraspCandidate, base: np.ndarray) -> list[float]:
-        forward_yaw = base[2]
-        if cand.is_top:
-            return [forward_yaw + k * math.pi / 2 for k in range(4)]
-        approach_yaw = yaw_of(cand.approach_O)
-        return [forward_yaw - approach_yaw]
-
-    def _try_place(self, pick, rec, cand, base, p_WO, lift) -> PlacePlan | None:
+    def _try_place(
+        self, pick, rec, cand, base, p_WO, lift, fits=None, extra_yaws=()
+    ) -> PlacePlan | None:
         """Place configurations; the planning world holds the object throughout."""
         w, m = self.world, self.model
         level = not cand.is_top and rec.clearance is not None
-        for yaw in self._place_yaws(cand, base):
+        for yaw in place_yaws(cand, base[2], list(extra_yaws)):
+            if fits is not None and not fits(p_WO, yaw):
+                continue
             X_WO = RigidTransform(RollPitchYaw(0, 0, yaw), p_WO)
             X_WG = X_WO.multiply(cand.X_OG)
             if not within_reach(base, X_WG.translation()):
@@ -597,3 +555,6 @@ class GraspPlanner:
                 return np.array(chain[1:]), False
             chain.append(q)
         return np.array(chain[1:]), True
+
+
+__all__ = ["GraspFailure", "GraspPlanner", "PickPlan", "PlacePlan"]

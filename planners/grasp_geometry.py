@@ -35,6 +35,10 @@ MAX_HALF_OPENING = 0.05  # finger joint upper limit (half gap)
 OPEN_MARGIN = 0.012  # extra half-gap when opening around an object (up to the limit)
 FIT_MARGIN = 0.002  # an object fits if its half width plus this is within the opening
 SQUEEZE = 0.004  # half-gap below the object's half width when closed
+SIDE_PAD_OVERLAP = 0.018  # a side grasp's pads overlap the object by at least this (height)
+FLAT_HEIGHT = 2 * PAD_HALF_HEIGHT + 0.01  # objects lower than this are too flat for side grasps
+FLAT_TIP_CLEARANCE = 0.004  # fingertips this far above the support in a flat top grasp
+FINE_PADDING = 0.002  # finger padding against the scene while a flat grasp is near its support
 
 
 @dataclass(frozen=True)
@@ -48,6 +52,9 @@ class GraspCandidate:
         open_half_gap: finger joint value before closing.
         closed_half_gap: finger joint value commanded when closed.
         approach_O: unit approach direction in O (G's x axis).
+        flat: a top grasp of a flat object (lower than ``FLAT_HEIGHT``): the fingers
+            straddle its short side with their tips ``FLAT_TIP_CLEARANCE`` above the
+            support, below the object's top; planned with ``FINE_PADDING`` on the fingers.
     """
 
     name: str
@@ -56,6 +63,7 @@ class GraspCandidate:
     open_half_gap: float
     closed_half_gap: float
     approach_O: np.ndarray
+    flat: bool = False
 
     @property
     def is_top(self) -> bool:
@@ -96,12 +104,20 @@ def grasp_candidates(kind: ObjectKind, *, clearance_margin: float = 0.015) -> li
     Boxes get the four axis-aligned directions; round shapes get eight
     directions 45 degrees apart. A grasp is kept only if the object fits the
     open fingers. ``clearance_margin`` keeps pads and palm off the support.
+    A flat object (lower than ``FLAT_HEIGHT``: phones, remotes, notebooks) gets
+    only top grasps, across its short side first, with the fingertips just above
+    the support (``FLAT_TIP_CLEARANCE``, independent of ``clearance_margin``, so
+    the station's welds and the planner agree): the pads pinch its edges below
+    its top instead of closing on air above it.
     """
     h = float(kind.size[2])
+    flat = h < FLAT_HEIGHT
     round_shape = kind.shape in ("cylinder", "sphere")
     yaws = (
         [k * math.pi / 4 for k in range(8)] if round_shape else [k * math.pi / 2 for k in range(4)]
     )
+    if flat:  # the short side first (stable sort keeps the fixed order among equals)
+        yaws = sorted(yaws, key=lambda yaw: round(_width_across(kind, yaw), 6))
     out: list[GraspCandidate] = []
     for yaw in yaws:
         # Top grasp: fingers close along direction ``yaw``.
@@ -109,7 +125,8 @@ def grasp_candidates(kind: ObjectKind, *, clearance_margin: float = 0.015) -> li
         half = width / 2
         if half + FIT_MARGIN <= MAX_HALF_OPENING:
             # Lowest G height keeping pads above the support; palm above the top.
-            z_pads = -h / 2 + PAD_HALF_LENGTH + clearance_margin
+            tip = FLAT_TIP_CLEARANCE if flat else clearance_margin
+            z_pads = -h / 2 + PAD_HALF_LENGTH + tip
             z_palm = h / 2 - PALM_OFFSET + 0.008
             z = max(z_pads, z_palm)
             out.append(
@@ -120,8 +137,11 @@ def grasp_candidates(kind: ObjectKind, *, clearance_margin: float = 0.015) -> li
                     open_half_gap=min(MAX_HALF_OPENING, half + OPEN_MARGIN),
                     closed_half_gap=max(0.0, half - SQUEEZE),
                     approach_O=np.array([0.0, 0.0, -1.0]),
+                    flat=flat,
                 )
             )
+    if flat:
+        return out  # too flat to pinch from the side
     for yaw in yaws:
         # Side grasp from direction ``yaw``: fingers close across it.
         width = _width_across(kind, yaw + math.pi / 2)
@@ -129,14 +149,14 @@ def grasp_candidates(kind: ObjectKind, *, clearance_margin: float = 0.015) -> li
         if half + FIT_MARGIN > MAX_HALF_OPENING:
             continue
         depth_half = _depth_along(kind, yaw) / 2
-        if h < 2 * PAD_HALF_HEIGHT + 0.01:
-            continue  # too flat to pinch from the side
         # Object centre sits ``offset`` ahead of G so the palm face clears it.
         # (The pads then overlap the object by at least PAD_HALF_LENGTH + ~3 cm.)
         offset = max(0.0, depth_half - PALM_OFFSET + 0.008)
-        # Grasp height: centre, but the pads' lower edge and palm keep off the support.
+        # Grasp height: centre, but the pads' lower edge and the palm (0.03 below G)
+        # keep off the support; on a low object the pads may stand above its top,
+        # overlapping it by at least SIDE_PAD_OVERLAP.
         z = max(0.0, -h / 2 + 0.03 + clearance_margin)
-        z = min(z, h / 2 - PAD_HALF_HEIGHT)
+        z = min(z, h / 2 + PAD_HALF_HEIGHT - SIDE_PAD_OVERLAP)
         direction = np.array([math.cos(yaw), math.sin(yaw), 0.0])
         p_OG = direction * offset + np.array([0.0, 0.0, z])
         out.append(
@@ -256,6 +276,18 @@ def offset_pose(X: RigidTransform, d_W: np.ndarray) -> RigidTransform:
 def top_grasp_fits(kind: ObjectKind, rec: Receptacle | None) -> bool:
     """A top grasp leaves the hand room above the object on ``rec`` (or no board)."""
     return rec is None or rec.clearance is None or rec.clearance - kind.size[2] > 0.25
+
+
+def place_yaws(cand: GraspCandidate, forward_yaw: float, extra: list[float] = ()) -> list[float]:
+    """Object yaws (W) to place with ``cand`` from a base facing ``forward_yaw``: a side
+    grasp fixes it; a top grasp turns the wrist (four yaws, plus ``extra`` ones)."""
+    if not cand.is_top:
+        return [forward_yaw - yaw_of(cand.approach_O)]
+    yaws = [forward_yaw + k * math.pi / 2 for k in range(4)]
+    for yaw in extra:
+        if all(abs(math.remainder(yaw - y, 2 * math.pi)) > 1e-3 for y in yaws):
+            yaws.append(yaw)
+    return yaws
 
 
 def upright_error(X_WO: RigidTransform) -> float:

@@ -16,6 +16,16 @@ torso moves at only 0.1 m/s. A planning failure raises :class:`GoalFailure`
 with the outcome's reason (not_found, no_ik, unreachable, planning_timeout,
 collision).
 
+Where the motion to a pick standoff (navigate, pre-grasp) or to a place
+standoff (transport, pre-place) is not found, the grasp planner is asked for
+another standoff, skipping those tried (at most ``PICK_RETRIES`` /
+``PLACE_RETRIES`` more); the notes say so. When the target receptacle has no
+free placement, the robot sets the object
+down on another receptacle of the same kind in the same room (nearest the
+target first, at most ``MAX_SUBSTITUTES``): ``GoalPlan.substitute_receptacle``
+names it and ``GoalPlan.notes`` says why, with whatever else the grasp
+planner's second tiers did (another standoff, the whole-surface search).
+
 The planning world is left in whatever attach state planning reached: the
 caller re-syncs it from the station afterwards.
 """
@@ -24,7 +34,7 @@ from __future__ import annotations
 
 import hashlib
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 from pydrake.math import RigidTransform, RollPitchYaw
@@ -36,6 +46,7 @@ from planners.arm_planner import UNTUCK_TORSO, ArmPlanner
 from planners.base_planner import BasePlanner
 from planners.collision import PlanningWorld
 from planners.config import PlanningConfig
+from planners.finger_padding import fine_fingers
 from planners.grasp import GraspFailure, GraspPlanner, PickPlan, PlacePlan
 from planners.grasp_geometry import GraspCandidate
 from planners.ompl_util import InvalidEndpoint, PlanningTimeout
@@ -45,6 +56,9 @@ GOAL_KINDS = ("pick_place", "bring_to_person")
 # Grasp-frame spots (forward of the base centre, height; None = carry_height_m) tried
 # in turn for the carry posture.
 CARRY_SPOTS = ((0.3, None), (0.3, 1.2), (0.4, None), (0.4, 0.9), (0.3, 0.9), (0.5, None))
+PICK_RETRIES = 2  # other pick standoffs tried when the motion to one is not found
+PLACE_RETRIES = 2  # other placements tried when the motion to one's standoff is not found
+MAX_SUBSTITUTES = 2  # other receptacles of the target's kind and room tried for a placement
 
 
 @dataclass
@@ -62,17 +76,42 @@ class Segment:
 
 @dataclass
 class GoalPlan:
-    """A goal's complete plan: the pick and place solutions and the timed segments."""
+    """A goal's complete plan: the pick and place solutions and the timed segments.
+
+    ``substitute_receptacle``: where the object is set down instead of the goal's
+    receptacle (same kind, same room; None: on the goal's own); ``notes``: what the
+    planner chose and why, in words (another standoff, the whole-surface search, the
+    substitute).
+    """
 
     goal: Goal
     pick: PickPlan
     place: PlacePlan
     segments: list[Segment]
     timings: dict[str, float] = field(default_factory=dict)
+    substitute_receptacle: str | None = None
+    notes: list[str] = field(default_factory=list)
 
     @property
     def duration(self) -> float:
         return sum(s.duration for s in self.segments)
+
+    @property
+    def substitute(self) -> str | None:
+        """Alias of ``substitute_receptacle``."""
+        return self.substitute_receptacle
+
+    @property
+    def note(self) -> str:
+        """The notes in one line ("; "-joined; empty when there are none)."""
+        return "; ".join(self.notes)
+
+    @property
+    def placed_goal(self) -> Goal:
+        """The goal as planned: its receptacle replaced by the substitute, if any."""
+        if self.substitute_receptacle is None:
+            return self.goal
+        return replace(self.goal, receptacle=self.substitute_receptacle)
 
 
 class GoalFailure(RuntimeError):
@@ -159,6 +198,41 @@ def carry_posture(
     return q
 
 
+def substitutes(catalog: SceneCatalog, receptacle_id: str) -> list[str]:
+    """Other receptacles of ``receptacle_id``'s kind in its room, nearest first."""
+    target = catalog.receptacle(receptacle_id)
+    others = [
+        r for r in catalog.receptacles
+        if r.id != target.id and r.kind == target.kind and r.room == target.room
+    ]
+    centre = np.array(target.center)
+    others.sort(key=lambda r: (round(float(np.linalg.norm(np.array(r.center) - centre)), 6), r.id))
+    return [r.id for r in others[:MAX_SUBSTITUTES]]
+
+
+def place_somewhere(
+    grasp: GraspPlanner, pick: PickPlan, receptacle_id: str, carry: np.ndarray,
+    skip_bases: list[np.ndarray] = (),
+) -> tuple[PlacePlan, str | None]:
+    """A placement on ``receptacle_id``, else on a substitute (``substitutes``); returns
+    the plan and the substitute's id (None on the target). Raises the target's failure.
+    ``skip_bases``: standoffs the motion to which was not found."""
+    try:
+        return grasp.plan_place(pick, receptacle_id, carry=carry, skip_bases=skip_bases), None
+    except GraspFailure as failure:
+        for other in substitutes(grasp.world.catalog, receptacle_id):
+            try:
+                place = grasp.plan_place(pick, other, carry=carry, skip_bases=skip_bases)
+            except GraspFailure:
+                continue
+            grasp.notes.append(
+                f"placed on '{other}' instead of '{receptacle_id}' (same kind, same room): "
+                f"{failure}"
+            )
+            return place, other
+        raise
+
+
 class _PlanBuilder:
     """Appends timed segments to a goal plan and keeps the planning timings."""
 
@@ -223,6 +297,39 @@ def plan_goal(
         raise GoalFailure("collision", str(exc)) from exc
 
 
+def _reach_pregrasp(out: _PlanBuilder, arm: ArmPlanner, base: BasePlanner, w: PlanningWorld,
+                    m: FetchSpec, q: np.ndarray, pick: PickPlan, key: str) -> np.ndarray:
+    """Navigate to the pick standoff in the arm's travel posture (the last goal's carry
+    posture), or stowed when the base cannot plan with it, the torso rising on the way
+    to the height it needs; then open the gripper and move to the pre-grasp."""
+    torso_to = max(float(pick.q_pregrasp[m.torso[0]]), UNTUCK_TORSO)
+    nav = None
+    if not m.is_stowed(q):
+        try:
+            nav = base.plan(q, pick.base, f"{key}/navigate", torso_to)
+        except (PlanningTimeout, InvalidEndpoint, RetimeError):
+            stow = arm.plan(q, [stow_here(w, m, q)], f"{key}/stow first")
+            q = out.arm(stow, q, "stow first")
+    if nav is None:
+        nav = base.plan(q, pick.base, f"{key}/navigate", torso_to)
+    q = out.base(nav, q, "navigate")
+    q = out.gripper(q, pick.candidate.open_half_gap, "open gripper")
+    return out.arm(arm.plan(q, [pick.q_pregrasp], f"{key}/pre-grasp"), q, "pre-grasp")
+
+
+def _reach_preplace(out: _PlanBuilder, arm: ArmPlanner, base: BasePlanner, m: FetchSpec,
+                    q: np.ndarray, place: PlacePlan, key: str) -> np.ndarray:
+    """Transport to the place standoff (the torso rising on the way) and move to the
+    pre-place; under a board, to the front of the shelf and slide the object in."""
+    torso_to = float(place.q_preplace[m.torso[0]])
+    q = out.base(base.plan(q, place.base, f"{key}/transport", torso_to), q, "transport")
+    if place.insertion is None:
+        return out.arm(arm.plan(q, [place.q_preplace], f"{key}/pre-place"), q, "pre-place")
+    q = out.arm(arm.plan(q, [place.insertion[0]], f"{key}/pre-insert"), q, "pre-insert")
+    slide = [*place.insertion[1:], place.q_preplace]
+    return out.arm(arm.follow(q, slide, f"{key}/insert"), q, "insert")
+
+
 def _plan_goal(
     w: PlanningWorld, cfg: PlanningConfig, q: np.ndarray, goal: Goal, seed: int, key: str,
     m: FetchSpec,
@@ -243,29 +350,36 @@ def _plan_goal(
     pick = grasp.plan_pick(goal.object_id, target=target, arriving=arriving)
     timings["ik_s"] += grasp.ik.solve_time_s - ik0
     timings["pick_search_s"] = time.perf_counter() - t0
-    cand: GraspCandidate = pick.candidate
-    # 1. navigate to the pick standoff in the arm's travel posture (the last
-    # goal's carry posture), or stowed when the base cannot plan with it.
-    # The torso rises on the way to the height it needs at the receptacle.
-    torso_to = max(float(pick.q_pregrasp[m.torso[0]]), UNTUCK_TORSO)
-    nav = None
-    if not m.is_stowed(q):
+    # 1. navigate to the pick standoff and reach the pre-grasp; where either motion
+    # is not found, another standoff (at most PICK_RETRIES more).
+    tried: list[np.ndarray] = []
+    while True:
+        mark, q_mark = len(out.segments), q
         try:
-            nav = base.plan(q, pick.base, f"{key}/navigate", torso_to)
-        except (PlanningTimeout, InvalidEndpoint, RetimeError):
-            stow = arm.plan(q, [stow_here(w, m, q)], f"{key}/stow first")
-            q = out.arm(stow, q, "stow first")
-    if nav is None:
-        nav = base.plan(q, pick.base, f"{key}/navigate", torso_to)
-    q = out.base(nav, q, "navigate")
-    # 2. open, pre-grasp, approach, close (grasp).
-    q = out.gripper(q, cand.open_half_gap, "open gripper")
-    q = out.arm(arm.plan(q, [pick.q_pregrasp], f"{key}/pre-grasp"), q, "pre-grasp")
-    with w.without_object(goal.object_id):
+            q = _reach_pregrasp(out, arm, base, w, m, q, pick, key)
+            break
+        except (PlanningTimeout, InvalidEndpoint, RetimeError) as exc:
+            tried.append(pick.base)
+            if len(tried) > PICK_RETRIES:
+                raise
+            del out.segments[mark:]
+            q = q_mark
+            t0 = time.perf_counter()
+            pick = grasp.plan_pick(goal.object_id, target=target, arriving=arriving,
+                                   skip_bases=tried)
+            timings["pick_search_s"] += time.perf_counter() - t0
+            grasp.notes.append(
+                f"no motion to the standoff ({tried[-1][0]:.2f}, {tried[-1][1]:.2f}) by "
+                f"'{goal.object_id}' ({exc}): another standoff ({pick.base[0]:.2f}, "
+                f"{pick.base[1]:.2f})"
+            )
+    # 2. approach, close (grasp).
+    cand: GraspCandidate = pick.candidate
+    with w.without_object(goal.object_id), fine_fingers(w, cand.flat):
         q = out.arm(arm.follow(q, list(pick.approach), f"{key}/approach"), q, "approach")
     q = out.gripper(q, cand.closed_half_gap, "close gripper", event="grasp")
     # 3. lift (checked without the object: it only rises off its support).
-    with w.without_object(goal.object_id):
+    with w.without_object(goal.object_id), fine_fingers(w, cand.flat):
         lift = arm.straight(q, m.with_gripper(pick.q_lift, cand.closed_half_gap), f"{key}/lift")
     q = out.arm(lift, q, "lift")
     w.attach(goal.object_id, pick.X_GO)
@@ -276,19 +390,32 @@ def _plan_goal(
     t0 = time.perf_counter()
     ik0 = grasp.ik.solve_time_s
     q_carry = carry_posture(w, cfg, grasp, q)
-    place = grasp.plan_place(pick, goal.receptacle, carry=q_carry)
+    place, substitute = place_somewhere(grasp, pick, goal.receptacle, q_carry)
     timings["ik_s"] += grasp.ik.solve_time_s - ik0
     timings["place_search_s"] = time.perf_counter() - t0
     q = out.arm(arm.plan(q, [q_carry], f"{key}/carry"), q, "carry")
-    torso_to = float(place.q_preplace[m.torso[0]])
-    q = out.base(base.plan(q, place.base, f"{key}/transport", torso_to), q, "transport")
-    if place.insertion is None:
-        q = out.arm(arm.plan(q, [place.q_preplace], f"{key}/pre-place"), q, "pre-place")
-    else:
-        # Under a board: to the front of the shelf, then slide the object in.
-        q = out.arm(arm.plan(q, [place.insertion[0]], f"{key}/pre-insert"), q, "pre-insert")
-        slide = [*place.insertion[1:], place.q_preplace]
-        q = out.arm(arm.follow(q, slide, f"{key}/insert"), q, "insert")
+    # Transport and pre-place; where either motion is not found, another placement
+    # (its standoff elsewhere; at most PLACE_RETRIES more).
+    tried: list[np.ndarray] = []
+    while True:
+        mark, q_mark = len(out.segments), q
+        try:
+            q = _reach_preplace(out, arm, base, m, q, place, key)
+            break
+        except (PlanningTimeout, InvalidEndpoint, RetimeError) as exc:
+            tried.append(place.base)
+            if len(tried) > PLACE_RETRIES:
+                raise
+            del out.segments[mark:]
+            q = q_mark
+            t0 = time.perf_counter()
+            place, substitute = place_somewhere(grasp, pick, goal.receptacle, q_carry, tried)
+            timings["place_search_s"] += time.perf_counter() - t0
+            grasp.notes.append(
+                f"no motion to the standoff ({tried[-1][0]:.2f}, {tried[-1][1]:.2f}) by "
+                f"'{place.receptacle}' ({exc}): another placement from "
+                f"({place.base[0]:.2f}, {place.base[1]:.2f})"
+            )
     q = out.arm(arm.straight(q, place.q_place, f"{key}/lower"), q, "lower")
     # 5. release, retreat, stow.
     w.detach(place.X_WO)
@@ -306,7 +433,7 @@ def _plan_goal(
         q_stow[m.gripper] = q[m.gripper]
         q = out.arm(arm.plan(q, [q_stow], f"{key}/stow"), q, "stow")
     q = out.gripper(q, 0.0, "close gripper")
-    return GoalPlan(goal, pick, place, out.segments, timings)
+    return GoalPlan(goal, pick, place, out.segments, timings, substitute, list(grasp.notes))
 
 
 def plan_stow(
@@ -346,7 +473,9 @@ __all__ = [
     "check_goal",
     "expand",
     "plan_goal",
+    "place_somewhere",
     "plan_stow",
     "rest_to_rest",
     "stow_here",
+    "substitutes",
 ]

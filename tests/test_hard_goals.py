@@ -1,0 +1,164 @@
+"""Real goals that failed in episodes, replayed from the station state they met.
+
+Each entry of ``tests/data/hard_goals.json`` was recorded when a goal failed in a
+kinematic episode (the README default run and Oracle runs, apartment and family
+house, before the flat-grasp / free-surface / other-standoff work): the scene,
+the goal, the Fetch's configuration, the person's pose and every object's pose.
+The test rebuilds that state in a station and runs the real planner and the
+kinematic executor; every goal must now succeed on its target (or, where the
+entry allows it, on another free receptacle of the same kind in the same room,
+which the plan must say).
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+from pydrake.common.eigen_geometry import Quaternion
+from pydrake.math import RigidTransform
+
+from pact_drake.catalog import load_object_kinds, load_scene
+from pact_drake.scenario import load_scenario
+from pact_drake.sim.execution import AssistanceExecutor, build_assistance_station
+from pact_drake.world import Goal
+from planners.collision import PlanningWorld
+from planners.config import PlanningConfig
+from planners.finger_padding import FINGER_BODIES, fine_fingers
+from planners.grasp import GraspPlanner
+from planners.grasp_geometry import (
+    FINE_PADDING,
+    FLAT_TIP_CLEARANCE,
+    PAD_HALF_LENGTH,
+    grasp_candidates,
+)
+from planners.pick_place import substitutes
+from planners.surface import SurfaceMap
+
+DATA = Path(__file__).parent / "data" / "hard_goals.json"
+SEED = 20260613
+# Generous OMPL limits: the test checks that a plan exists, not how fast it is found
+# on a loaded machine (benchmarks/planning.py measures speed).
+LIMITS = ["planning.arm_time_limit_s=30", "planning.base_time_limit_s=30"]
+
+KINDS = load_object_kinds()
+FLAT = ("phone", "tv_remote", "notebook", "power_bank", "marker", "soap_bar")
+
+
+@pytest.fixture(scope="module")
+def world():
+    return PlanningWorld(load_scene("apartment"), KINDS, PlanningConfig())
+
+
+@pytest.mark.parametrize("name", FLAT)
+def test_flat_objects_get_top_grasps_across_the_short_side_tips_below_the_top(name):
+    kind = KINDS[name]
+    cands = grasp_candidates(kind)
+    assert cands and all(c.is_top and c.flat for c in cands), name
+    short = min(kind.size[0], kind.size[1])
+    assert cands[0].half_width == pytest.approx(short / 2)
+    h = kind.size[2]
+    for c in cands:
+        tips = c.X_OG.translation()[2] - PAD_HALF_LENGTH  # fingertips, in the object frame
+        assert tips == pytest.approx(-h / 2 + FLAT_TIP_CLEARANCE)
+        assert -h / 2 < tips < h / 2  # above the support, below the object's top
+        assert c.open_half_gap > c.half_width > c.closed_half_gap
+    # The station's welds use the default margin: the same poses as the planner's.
+    other = grasp_candidates(kind, clearance_margin=0.03)
+    assert [c.X_OG.GetAsMatrix4().tolist() for c in other] == [
+        c.X_OG.GetAsMatrix4().tolist() for c in cands
+    ]
+
+
+def test_tall_objects_keep_their_grasps():
+    for name in ("mug", "sugar_box", "plush_toy", "toothpaste"):
+        cands = grasp_candidates(KINDS[name])
+        assert not any(c.flat for c in cands) and any(not c.is_top for c in cands), name
+
+
+def test_fine_fingers_lowers_finger_scene_padding_and_restores_it(world):
+    checker, plant = world.checker, world.plant
+    before = checker.GetPaddingMatrix().copy()
+    finger = plant.GetBodyByName(FINGER_BODIES[0], world.fetch).index()
+    palm = plant.GetBodyByName("gripper_link", world.fetch).index()
+    scene = plant.world_body().index()
+    with fine_fingers(world):
+        assert checker.GetPaddingBetween(finger, scene) == pytest.approx(FINE_PADDING)
+        assert checker.GetPaddingBetween(palm, scene) == before[int(palm), int(scene)]
+    assert before[int(finger), int(scene)] == pytest.approx(world.config.padding_m)
+    np.testing.assert_array_equal(checker.GetPaddingMatrix(), before)
+
+
+def test_phone_on_the_desk_is_pinched_low_with_fine_padding(world):
+    planner = GraspPlanner(world, world.config, np.random.default_rng(0))
+    pick = planner.plan_pick("phone")
+    assert pick.candidate.flat
+    # The grasp needs the fine padding: at the world's own padding it touches the desk.
+    with world.without_object("phone"):
+        assert not world.is_free(pick.q_grasp)
+        with fine_fingers(world):
+            assert world.is_free(pick.q_grasp)
+    tips = world.X_WG(pick.q_grasp).translation()[2] - PAD_HALF_LENGTH
+    X = world.object_pose("phone").translation()
+    h = KINDS["phone"].size[2]
+    assert X[2] - h / 2 < tips < X[2] + h / 2
+
+
+def test_surface_map_keeps_off_objects_and_edges(world):
+    rec = world.catalog.receptacle("kitchen_counter")
+    smap = SurfaceMap(world, world.config, rec, KINDS["sugar_box"], "sugar_box")
+    assert smap.obstacles
+    for ob in smap.obstacles[:3]:  # an object's own centre never fits
+        assert not smap.fits(smap.to_world(ob.centre), rec.yaw)
+    far_off = smap.to_world(np.array([rec.extent[0], 0.0]))
+    assert not smap.fits(far_off, rec.yaw)
+    spots = smap.free_spots(np.random.default_rng(3), 10)
+    again = smap.free_spots(np.random.default_rng(3), 10)
+    assert len(spots) >= 3
+    assert [p.tolist() for p, _ in spots] == [p.tolist() for p, _ in again]
+    for p, yaws in spots:
+        assert yaws and all(smap.fits(p, y) for y in yaws)
+
+
+def test_substitutes_share_kind_and_room():
+    catalog = load_scene("apartment")
+    assert substitutes(catalog, "kitchen_counter") == ["coffee_counter"]
+    assert substitutes(catalog, "bed") == []
+
+
+def load_cases() -> list[dict]:
+    """The recorded failing goals (a list of dicts; see the module docstring)."""
+    return json.loads(DATA.read_text())
+
+
+def replay(case: dict, fidelity: str = "kinematic", seed: int = SEED):
+    """Rebuild ``case``'s station state and execute its goal; (executor, GoalOutcome)."""
+    scenario = load_scenario("default", [f"station.scene={case['scene']}", *LIMITS])
+    station = build_assistance_station(scenario)
+    for object_id, pose in case["objects"].items():
+        X = RigidTransform(Quaternion(np.array(pose[3:]) / np.linalg.norm(pose[3:])), pose[:3])
+        station.set_object_pose(object_id, X)
+    station.set_person_pose(np.array(case["person_pose"]))
+    station.set_fetch_positions(np.array(case["fetch_q"]))
+    executor = AssistanceExecutor(station, scenario.planning, seed, fidelity)
+    outcome = executor.execute_goal(Goal("pick_place", case["object"], case["target"]))
+    return executor, outcome
+
+
+CASES = load_cases() if DATA.exists() else []
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(
+    "case", CASES, ids=[f"{c['scene']}-{c['object']}-{c['target']}" for c in CASES]
+)
+def test_recorded_failing_goal_now_succeeds(case):
+    executor, outcome = replay(case)
+    goal = f"{case['object']} -> {case['target']}"
+    assert outcome.success, f"{goal}: {outcome.reason} {outcome.message}"
+    plan = executor.last_plan
+    if plan.substitute_receptacle is not None:
+        assert case.get("substitute_ok", False), plan.notes
+        assert any(plan.substitute_receptacle in n for n in plan.notes)
