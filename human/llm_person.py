@@ -2,8 +2,8 @@
 
 Each hour a COOPERA-style prompt (persona, Big Five, routine, the time, the
 day's retrieved earlier intents and tasks, the intents allowed now, the
-scene's objects and receptacles) goes to an OpenAI-compatible chat endpoint
-(``base_url``, ``model``). The reply is a JSON object ``{"intent": id,
+scene's objects and receptacles) goes to the ``chat`` callable it is given
+(:class:`ChatText`). The reply is a JSON object ``{"intent": id,
 "tasks": [{"object": id, "receptacle": id, "motion": name}, ...]}`` which
 :func:`parse_need_response` maps onto the vocabulary and the catalog:
 unknown intents are repaired to the nearest allowed intent (id, text, then
@@ -14,18 +14,20 @@ deterministic grounding of the intent. Every repair is recorded in
 ``LLMHuman.repairs``; a reply with no usable JSON is rejected and the hour
 falls back to the deterministic :class:`SimulatedHuman` need.
 
-Every response is cached on disk under ``cache_dir``, keyed by the SHA-256 of
-the full request (model, messages, temperature, max_tokens, seed), so runs
-replay without a server.
+The chat is the robot's own LLM client, handed in from outside (``human/`` may
+not import ``reasoning/``): ``pact_drake.run.llm.person_chat`` builds a
+``reasoning.backends.TextChat`` over a ``CachedBackend`` around an
+``OpenAIBackend``, so the person has the same client, the same on-disk cache
+(keyed by the SHA-256 of model and full request, written atomically) and the
+same replay without a server as the prompting policies.
 """
 
 from __future__ import annotations
 
-import hashlib
 import json
 import re
 from dataclasses import dataclass, field
-from pathlib import Path
+from typing import Protocol
 
 import numpy as np
 
@@ -43,6 +45,13 @@ from human.simulator import HOURS, GroundingFailure, SimulatedHuman
 from human.vocabulary import MOTIONS, TRAITS, ActivitySlot, PickPlaceSlot, Vocabulary
 from pact_drake.embedding import embed
 from pact_drake.world import CollaborationType, Intent, Need, SceneCatalog, Task
+
+
+class ChatText(Protocol):
+    """One chat completion as text (``reasoning.backends.TextChat`` is one)."""
+
+    def __call__(self, messages: list[dict], *, temperature: float, max_tokens: int,
+                 seed: int) -> str: ...
 
 
 class LLMResponseError(ValueError):
@@ -156,19 +165,15 @@ class LLMHuman(SimulatedHuman):
         profile: Profile,
         seed: int,
         *,
-        base_url: str | None = None,
-        model: str = "default",
+        chat: ChatText,
         memory: bool = True,
-        cache_dir: str | Path = ".cache/llm_person",
         temperature: float = 0.7,
         max_tokens: int = 600,
-        api_key: str = "not-needed",
         answers: str = "paper",
     ) -> None:
         super().__init__(profile, seed, memory=memory, answers=answers)
-        self.base_url, self.model = base_url, model
-        self.cache_dir = Path(cache_dir)
-        self.temperature, self.max_tokens, self.api_key = temperature, max_tokens, api_key
+        self.chat = chat
+        self.temperature, self.max_tokens = temperature, max_tokens
         self.repairs: dict[tuple[int, int], list[str]] = {}
 
     def _messages(self, day: int, hour: int, catalog: SceneCatalog, ct, allowed) -> list[dict]:
@@ -212,27 +217,8 @@ class LLMHuman(SimulatedHuman):
         return [{"role": "system", "content": system}, {"role": "user", "content": user}]
 
     def _complete(self, messages: list[dict], seed: int) -> str:
-        request = {
-            "model": self.model,
-            "messages": messages,
-            "temperature": self.temperature,
-            "max_tokens": self.max_tokens,
-            "seed": seed,
-        }
-        key = hashlib.sha256(json.dumps(request, sort_keys=True).encode()).hexdigest()
-        path = self.cache_dir / f"{key}.json"
-        if path.exists():
-            return json.loads(path.read_text())["response"]
-        if not self.base_url:
-            raise RuntimeError(f"no cached reply at {path} and no base_url to ask")
-        from openai import OpenAI
-
-        client = OpenAI(base_url=self.base_url, api_key=self.api_key)
-        reply = client.chat.completions.create(**request)
-        text = reply.choices[0].message.content or ""
-        self.cache_dir.mkdir(parents=True, exist_ok=True)
-        path.write_text(json.dumps({"request": request, "response": text}, indent=1))
-        return text
+        return self.chat(messages, temperature=self.temperature, max_tokens=self.max_tokens,
+                         seed=seed)
 
     def need_at(
         self, day: int, hour: int, catalog: SceneCatalog, collaboration: CollaborationType
@@ -269,4 +255,4 @@ class LLMHuman(SimulatedHuman):
         return need
 
 
-__all__ = ["HOURS", "LLMHuman", "LLMResponseError", "ParsedNeed", "parse_need_response"]
+__all__ = ["HOURS", "ChatText", "LLMHuman", "LLMResponseError", "ParsedNeed", "parse_need_response"]

@@ -126,6 +126,11 @@ class EpisodeConfig:
             ``PACT_LLM_TIMEOUT_S``, else 60).
         llm_retries: LLM request retries after the first try (None: ``PACT_LLM_RETRIES``,
             else 2).
+        llm_cache: LLM response cache of prompting methods: ``read_write`` (reuse and
+            record), ``replay`` (answers only from the cache, no server) or ``off``
+            (see :mod:`pact_drake.run.llm`).
+        llm_cache_dir: the cache's folder (None: ``PACT_LLM_CACHE``, else
+            ``<run dir>/llm_cache``).
         feedback: when the judge's labels reach the robot: ``end_of_day`` (the paper:
             within a day the robot has only its observations, actions and answers) or
             ``each_step`` (COOPERA's hourly ground truth).
@@ -147,12 +152,15 @@ class EpisodeConfig:
     output_dir: str = "runs"
     llm_timeout_s: float | None = None
     llm_retries: int | None = None
+    llm_cache: str = "read_write"
+    llm_cache_dir: str | None = None
     feedback: str = "end_of_day"
     c_ask_intent: float = 1.0
     c_ask_task: float = 1.0
 
 
 ANSWER_MODELS: tuple[str, ...] = ("paper", "conversational")  # human.answers.ANSWER_MODELS
+LLM_CACHE_MODES: tuple[str, ...] = ("read_write", "replay", "off")  # pact_drake.run.llm
 
 
 @dataclass
@@ -481,6 +489,7 @@ def validate_ranges(scenario: Scenario, source: str = "scenario") -> Scenario:
         _check_range(source, "episode.llm_timeout_s", ep.llm_timeout_s, 0, strict_lo=True)
     if ep.llm_retries is not None:
         _check_range(source, "episode.llm_retries", ep.llm_retries, 0, 20)
+    _check_choice(source, "episode.llm_cache", ep.llm_cache, LLM_CACHE_MODES)
     if not ep.output_dir.strip():
         raise ScenarioError(source, "episode.output_dir", "must be a folder path, got ''")
     _check_range(source, "station.time_step", st.time_step, 0, 0.1, strict_lo=True)

@@ -74,17 +74,18 @@ def test_llm_person_with_a_real_server_then_replays_from_cache(llm_server, tmp_p
     from human.grounding import is_reachable
     from human.llm_person import LLMHuman
     from human.profiles import load_profile
+    from pact_drake.run.llm import person_chat
 
     profile = load_profile("person_01")
-    live = LLMHuman(profile, 0, base_url=llm_server.base_url, model=llm_server.model_id,
-                    cache_dir=tmp_path, max_tokens=200)  # fmt: skip
+    chat = person_chat(tmp_path, base_url=llm_server.base_url, timeout_s=300.0)
+    live = LLMHuman(profile, 0, chat=chat, max_tokens=200)
     needs = [live.need_at(0, h, CAT, CollaborationType.PICK_PLACE) for h in (9, 10)]
-    assert len(list(tmp_path.glob("*.json"))) == 2
+    assert len(list(tmp_path.glob("*/*.json"))) == 2  # one cached response per hour
+    assert chat.model_id == llm_server.model_id
     for need in needs:
         assert len(need.tasks) == 3 and VOCAB.has(need.intent.id)
         for t in need.tasks:
             assert CAT.object(t.object_id).receptacle != t.receptacle
             assert is_reachable(CAT.receptacle(t.receptacle))
-    replay = LLMHuman(profile, 0, base_url=None, model=llm_server.model_id, cache_dir=tmp_path,
-                      max_tokens=200)  # fmt: skip
+    replay = LLMHuman(profile, 0, chat=person_chat(tmp_path, replay=True), max_tokens=200)
     assert [replay.need_at(0, h, CAT, CollaborationType.PICK_PLACE) for h in (9, 10)] == needs

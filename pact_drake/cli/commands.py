@@ -23,13 +23,17 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 from pathlib import Path
 
+from pact_drake.cli.conventions import check_output_folder, clear_output_folder
 from pact_drake.cli.errors import Command, UsageError
 from pact_drake.cli.view import add_view_arguments, view_command
 from pact_drake.logs.episode_logger import RECORD_MODES, LoggingConfig, logging_config
 from pact_drake.run.protocol import SETTING_NAMES, ProtocolError
+from pact_drake.run.quiet import quiet
+from pact_drake.scenario import LLM_CACHE_MODES
 
 
 def _overrides(args: argparse.Namespace) -> list[str]:
@@ -38,16 +42,18 @@ def _overrides(args: argparse.Namespace) -> list[str]:
                       ("fidelity", "episode.fidelity"), ("method", "episode.method"),
                       ("seed", "random_seed"), ("collaboration", "episode.collaboration"),
                       ("setting", "episode.setting"), ("person", "episode.person"),
-                      ("scene", "station.scene")):
+                      ("scene", "station.scene"), ("llm_cache", "episode.llm_cache")):
         value = getattr(args, flag, None)
         if value is not None:
             out.append(f"{key}={value}")
+    if getattr(args, "llm_cache_dir", None) is not None:
+        out.append(f"episode.llm_cache_dir={args.llm_cache_dir.resolve()}")
     return out
 
 
 def _common(p: argparse.ArgumentParser) -> None:
     p.add_argument("--scenario", default="default",
-                   help="named scenario (models/scenarios.yaml) or a YAML file (default: default)")
+                   help="named scenario (models/scenarios.yaml, listed below) or a YAML file")
     p.add_argument("--set", action="append", metavar="KEY=VALUE",
                    help="scenario override, e.g. --set planning.arm_time_limit_s=1 (repeatable)")
     p.add_argument("--days", type=int, help="simulated days (default: the scenario's)")
@@ -55,7 +61,18 @@ def _common(p: argparse.ArgumentParser) -> None:
                    help="hourly steps per day (default 12)")
     p.add_argument("--fidelity", choices=("physics", "kinematic", "none"),
                    help="execution fidelity (default: the scenario's, physics)")
-    p.add_argument("--no-progress", action="store_true", help="no progress bars")
+    p.add_argument("--no-progress", action="store_true",
+                   help="quiet: no progress bars (also the embedding model's loading bar) "
+                        "and no Drake INFO lines")
+    p.add_argument("--llm-cache", choices=LLM_CACHE_MODES, dest="llm_cache",
+                   help="LLM response cache of prompting methods: read_write (the default: "
+                        "reuse and record), replay (answers only from the cache, no server), "
+                        "off")
+    p.add_argument("--llm-cache-dir", type=Path, dest="llm_cache_dir",
+                   help="the cache's folder (default: PACT_LLM_CACHE, else llm_cache/ in the "
+                        "run folder; for benchmark in the sweep folder)")
+    p.add_argument("--overwrite", action="store_true",
+                   help="replace a non-empty --out that holds pact-drake output")
 
 
 # --------------------------------------------------------------------------
@@ -65,18 +82,19 @@ def _common(p: argparse.ArgumentParser) -> None:
 
 def add_run_arguments(p: argparse.ArgumentParser) -> None:
     _common(p)
-    p.add_argument("--method", help="method (default ASK-RL); see 'benchmark --list'")
+    p.add_argument("--method", help="method (default: the scenario's, ASK-RL); listed below")
     p.add_argument("--seed", type=int, help="random_seed")
     p.add_argument("--collaboration", type=int, help="collaboration type: 1 or 2")
     p.add_argument("--setting", help=f"protocol setting ({', '.join(SETTING_NAMES)})")
-    p.add_argument("--person", help="profile id (person_01 .. person_10) or a profile YAML "
+    p.add_argument("--person", help="profile id (listed below) or a profile YAML "
                                     "file (its id may differ from its file name)")
-    p.add_argument("--scene", help="scene name ('pact-drake scenes' lists them) or a scene "
+    p.add_argument("--scene", help="scene name (listed below) or a scene "
                                    "YAML file (checked against the scene rules)")
     p.add_argument("--allow-scene-violations", action="store_true",
                    dest="allow_scene_violations",
                    help="run a scene file that breaks the scene rules (warn instead of refuse)")
-    p.add_argument("--out", type=Path, help="run directory (default: runs/<name>)")
+    p.add_argument("--out", type=Path, help="run directory (default: runs/<name>); a "
+                                            "non-empty one needs --resume or --overwrite")
     p.add_argument("--resume", action="store_true",
                    help="continue the run in --out from its last whole checkpoint")
     p.add_argument("--no-report", action="store_true", help="skip the figures")
@@ -140,13 +158,20 @@ def handle_run(args: argparse.Namespace) -> int:
 def _run(args: argparse.Namespace) -> int:
     from pact_drake.run.episode import run_episode, scenario_yaml
     from pact_drake.run.faults import all_decisions_failed
+    from pact_drake.run.llm import check_replay
     from pact_drake.run.run_dir import RunDir, RunDirError
 
+    if args.no_progress:
+        quiet()
     scenario = check_run(args)
     out = args.out or default_run_dir(scenario)
     rd = RunDir(out)
+    check_output_folder(Path(out), resume=args.resume, overwrite=args.overwrite, what="run")
     try:
         logging = logging_from_args(args)
+        check_replay(scenario, rd.path)
+        if args.overwrite:
+            clear_output_folder(Path(out))
         note = rd.preflight(scenario_yaml(scenario), resume=args.resume)
     except (RunDirError, ValueError) as exc:
         raise UsageError(str(exc)) from None
@@ -182,6 +207,11 @@ def _run(args: argparse.Namespace) -> int:
     if s.get("llm_failed_steps"):
         print(f"LLM backend failures in {s['llm_failed_steps']} of {s.get('llm_steps', 0)} "
               f"steps (see {rd.log_path})", file=sys.stderr)
+    if scenario.episode.llm_cache == "replay" and s.get("llm_failed_steps"):
+        print(f"error: the replay missed the LLM cache in {s['llm_failed_steps']} steps (the "
+              f"records differ from the recording's). First: {_first_llm_error(result.records)}",
+              file=sys.stderr)
+        return 1
     if all_decisions_failed(s):
         print(f"error: every LLM decision of this run failed (the backend never answered); "
               f"the metrics mean nothing. First error: {_first_llm_error(result.records)}",
@@ -224,17 +254,22 @@ def parse_seeds(value: str) -> list[int]:
 def add_benchmark_arguments(p: argparse.ArgumentParser) -> None:
     _common(p)
     p.add_argument("--methods", default="ASK-RL,No-Ask",
-                   help="comma-separated methods or 'all' (default ASK-RL,No-Ask)")
+                   help="comma-separated methods (listed below) or 'all'")
     p.add_argument("--settings", default="all",
-                   help=f"comma-separated settings or 'all' ({', '.join(SETTING_NAMES)})")
-    p.add_argument("--types", default="1,2", help="collaboration types (default 1,2)")
-    p.add_argument("--seeds", default="0", help="seeds: '0,1,2' or '0-4' (default 0)")
+                   help="comma-separated settings (listed below) or 'all'")
+    p.add_argument("--types", default="1,2", help="collaboration types")
+    p.add_argument("--seeds", default="0", help="seeds: '0,1,2' or '0-4'")
     p.add_argument("--workers", type=int, default=1, help="local worker processes (spawn)")
     p.add_argument("--ray-address", dest="ray_address",
                    help="run on a Ray cluster ('auto' or host:port)")
-    p.add_argument("--out", type=Path, default=Path("runs/benchmark"), help="sweep directory")
-    p.add_argument("--no-resume", action="store_true",
-                   help="refuse existing run directories instead of resuming them")
+    p.add_argument("--out", type=Path, default=Path("runs/benchmark"),
+                   help="sweep directory; a non-empty one needs --resume or --overwrite")
+    p.add_argument("--resume", action="store_true",
+                   help="continue the sweep in --out: finished episodes are kept, the others "
+                        "resume from their checkpoints")
+    p.add_argument("--no-resume", action="store_true", help=argparse.SUPPRESS)  # the default
+    p.add_argument("--dry-run", action="store_true", dest="dry_run",
+                   help="print the episodes and steps the sweep would run, write nothing")
     p.add_argument("--no-report", action="store_true", help="skip the report")
     p.add_argument("--log", choices=("none", "mcap"), default="none",
                    help="'mcap': write episode.mcap into every run directory, for 'view' "
@@ -242,12 +277,25 @@ def add_benchmark_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--list", action="store_true", help="list methods and settings, then exit")
 
 
+def _sweep_overrides(args: argparse.Namespace) -> list[str]:
+    """``--set`` and the LLM cache flags, as every episode's scenario overrides."""
+    out = list(args.set or [])
+    if args.llm_cache is not None:
+        out.append(f"episode.llm_cache={args.llm_cache}")
+    if args.llm_cache_dir is not None:
+        out.append(f"episode.llm_cache_dir={args.llm_cache_dir.resolve()}")
+    return out
+
+
 def handle_benchmark(args: argparse.Namespace) -> int:
     """Run the protocol (methods x settings x types x seeds) in parallel, then report."""
+    from pact_drake.run.llm import check_replay
     from pact_drake.run.protocol import plan_protocol, protocol_steps, valid_methods
     from pact_drake.run.report import make_report
-    from pact_drake.run.sweep import run_specs
+    from pact_drake.run.sweep import describe_sweep, run_specs
 
+    if args.no_progress:
+        quiet()
     if args.list:
         print("methods:  " + ", ".join(valid_methods()))
         print("settings: " + ", ".join(SETTING_NAMES))
@@ -255,11 +303,15 @@ def handle_benchmark(args: argparse.Namespace) -> int:
         return 0
     methods = valid_methods() if args.methods == "all" else _csv(args.methods)
     settings = list(SETTING_NAMES) if args.settings == "all" else _csv(args.settings)
+    if args.no_resume and args.resume:
+        raise UsageError("--no-resume and --resume contradict each other")
+    check_output_folder(Path(args.out), resume=args.resume, overwrite=args.overwrite,
+                        what="sweep")
     try:
         specs = plan_protocol(
             methods, settings, _csv(args.types), parse_seeds(args.seeds),
             scenario=args.scenario, days=args.days, steps_per_day=args.steps_per_day,
-            fidelity=args.fidelity, overrides=args.set or [],
+            fidelity=args.fidelity, overrides=_sweep_overrides(args),
         )
         from pact_drake.run.validate import validate_run
 
@@ -267,18 +319,29 @@ def handle_benchmark(args: argparse.Namespace) -> int:
             from pact_drake.run.validate import allow_scene_violations
 
             allow_scene_violations()
-        for spec in specs:  # every episode's whole input, before any folder exists
-            validate_run(spec.load())
+        scenarios = [validate_run(spec.load()) for spec in specs]  # before any folder exists
+        for scenario in scenarios:
+            check_replay(scenario, Path(args.out))
     except (ProtocolError, ValueError) as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
+    if args.dry_run:
+        print("\n".join(describe_sweep(specs, scenarios, args.out)))
+        return 0
+    if args.overwrite:
+        clear_output_folder(Path(args.out))
+    if "PACT_LLM_CACHE" not in os.environ and args.llm_cache_dir is None:
+        os.environ["PACT_LLM_CACHE"] = str((Path(args.out) / "llm_cache").resolve())
     print(f"{len(specs)} episodes, {protocol_steps(specs)} steps -> {args.out}")
+    # The folder was empty, --overwrite cleared it or --resume asked to continue it:
+    # each episode resumes what it finds (a crashed worker's retry continues its run).
     outcomes = run_specs(specs, args.out, workers=args.workers, ray_address=args.ray_address,
-                         resume=not args.no_resume, progress=not args.no_progress,
+                         resume=True, progress=not args.no_progress,
                          log=args.log)
     failed = [o for o in outcomes if o.error]
     index = [{"run_dir": o.run_dir, "wall_time_s": o.wall_time_s, "steps": o.steps,
-              "error": o.error, **o.spec.to_dict()} for o in outcomes]
+              "error": o.error, **({"node": o.node} if o.node else {}), **o.spec.to_dict()}
+             for o in outcomes]
     (Path(args.out) / "sweep.json").write_text(json.dumps(index, indent=1))
     for o in failed:
         print(f"FAILED {o.run_dir}: {o.error.splitlines()[0]}", file=sys.stderr)

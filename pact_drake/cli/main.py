@@ -13,6 +13,7 @@ import sys
 
 from pact_drake import __version__
 from pact_drake.cli.commands import COMMANDS, print_usage_error
+from pact_drake.cli.conventions import HelpFormatter, add_lazy_help
 from pact_drake.cli.errors import UsageError
 
 
@@ -21,6 +22,8 @@ def build_parser() -> argparse.ArgumentParser:
         prog="pact-drake",
         description="PACT (Proactive Asking for Continual Task assistance) on a simulated "
         "Fetch in Drake household scenes.",
+        epilog="'pact-drake COMMAND --help' shows a command's options, their defaults, the "
+        "valid methods, scenes, people and settings, and examples.",
     )
     parser.add_argument("--version", action="version", version=f"pact-drake {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
@@ -28,7 +31,9 @@ def build_parser() -> argparse.ArgumentParser:
     for name, add_arguments, handler in COMMANDS:
         doc = (handler.__doc__ or "").strip().splitlines()
         p = sub.add_parser(name, help=doc[0] if doc else None,
-                           description=(handler.__doc__ or "").strip() or None)
+                           description=(handler.__doc__ or "").strip() or None,
+                           formatter_class=HelpFormatter, add_help=False)
+        add_lazy_help(p, name)
         add_arguments(p)
         p.set_defaults(handler=handler)
     return parser

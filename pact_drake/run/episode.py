@@ -139,6 +139,7 @@ class Episode:
                        f"seed{self.seed}")
         self._robot_factory = robot_factory
         self.logger = logger  # pact_drake.logs.episode_logger.EpisodeLogger or None
+        self.llm_backend: Any = None  # a prompting method's backend (set by _make_robot)
         self._current_need: Need | None = None
         self.humans: dict[str, Any] = {}
         self.labels: dict[str, str] = {}
@@ -173,32 +174,17 @@ class Episode:
                           question_costs=(ep.c_ask_intent, ep.c_ask_task))
 
     def _backend(self):
-        """The LLM backend of prompting methods.
+        """The LLM backend of prompting methods, in its response cache (:mod:`.llm`)."""
+        from pact_drake.run.llm import backend_kind, episode_backend
 
-        ``PACT_LLM_BACKEND`` picks ``openai`` (any OpenAI-compatible server at
-        ``PACT_LLM_BASE_URL``, e.g. vLLM) or ``llama_cpp`` (the in-process GGUF
-        model); default: openai when ``PACT_LLM_BASE_URL`` is set, else llama_cpp.
-        """
-        import os
-
-        from reasoning.backends import make_backend
-
-        kind = os.environ.get("PACT_LLM_BACKEND") or (
-            "openai" if os.environ.get("PACT_LLM_BASE_URL") else "llama_cpp")
-        ep = self.scenario.episode
-        kwargs: dict[str, Any] = {}
-        if kind == "openai":  # timeouts and retries: the scenario's, else PACT_LLM_* env
-            if ep.llm_timeout_s is not None:
-                kwargs["timeout_s"] = float(ep.llm_timeout_s)
-            if ep.llm_retries is not None:
-                kwargs["max_retries"] = int(ep.llm_retries)
         try:
-            return make_backend(kind, **kwargs)
+            self.llm_backend = episode_backend(self.scenario, self.run_dir.path)
         except Exception as exc:
             raise EpisodeError(
-                f"method '{self.scenario.episode.method}' needs an LLM backend; {kind} failed: "
-                f"{exc} (set PACT_LLM_BASE_URL to an OpenAI-compatible server, or install the "
-                "llm extra for llama_cpp)") from exc
+                f"method '{self.scenario.episode.method}' needs an LLM backend; "
+                f"{backend_kind()} failed: {exc} (set PACT_LLM_BASE_URL to an "
+                "OpenAI-compatible server, or install the llm extra for llama_cpp)") from exc
+        return self.llm_backend
 
     def human(self, person: str):
         if person not in self.humans:
@@ -541,6 +527,10 @@ def _run_episode(scenario, run_dir: str | Path | RunDir, *, progress: bool, resu
         rd.refuse_records_without_checkpoint(notes)  # never truncates a record
         episode = Episode(scenario, rd, robot_factory=robot_factory, logger=logger)
         rd.log("started")
+    if episode.llm_backend is not None:
+        from pact_drake.run.llm import llm_meta
+
+        rd.update_meta(llm=llm_meta(scenario, rd.path, episode.llm_backend))
     n_records = resumed_from
     total = episode.total_steps
     bar = None
@@ -589,7 +579,12 @@ def _run_episode(scenario, run_dir: str | Path | RunDir, *, progress: bool, resu
     summary.update(llm_summary(records))
     rd.write_metrics(summary, metrics.per_day(records, costs), metrics.per_step(records))
     wall = time.perf_counter() - t_start
-    rd.update_meta(status="complete", steps=len(records), wall_time_s=wall)
+    done: dict[str, Any] = {"status": "complete", "steps": len(records), "wall_time_s": wall}
+    if episode.llm_backend is not None:  # the model id, now that the server named it
+        from pact_drake.run.llm import llm_meta
+
+        done["llm"] = llm_meta(scenario, rd.path, episode.llm_backend)
+    rd.update_meta(**done)
     return EpisodeResult(run_dir=rd.path, records=records, summary=summary, wall_time_s=wall,
                          resumed_from=resumed_from, complete=True,
                          day_stats=list(episode.day_stats))

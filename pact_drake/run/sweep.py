@@ -14,8 +14,13 @@ dies (a crash such as SIGSEGV, or killed) is noticed through its process sentine
 its episode is retried once in a fresh process (resuming its run directory), and
 reported failed, with the exit signal, if the retry dies too; the sweep always ends.
 
-Ray is optional (not a dependency): ``ray_address`` imports it lazily and
-raises a clear error if it is missing.
+Ray is optional (the ``cluster`` extra): ``ray_address`` imports it lazily and
+raises a clear error if it is missing. On Ray every episode is a task of one CPU
+in a worker process used once; the driver's ``PACT_*``, ``OPENAI_*`` and Hugging
+Face settings travel with the tasks; run directories are absolute paths (the
+nodes need ``out_dir`` on a shared file system). A task whose worker or node dies
+is retried by Ray (:data:`RAY_RETRIES` times) and resumes its run directory; one
+that still fails is reported like a crashed local worker, and the sweep ends.
 """
 
 from __future__ import annotations
@@ -47,10 +52,15 @@ class EpisodeOutcome:
     steps: int = 0
     summary: dict[str, Any] | None = None
     error: str | None = None
+    node: str | None = None  # the Ray node that ran it (None: a local worker)
 
 
 def _limit_threads() -> None:
-    """One BLAS / torch thread per worker (workers already run in parallel)."""
+    """One BLAS / torch thread per worker (workers already run in parallel); quiet
+    where the parent is (``--no-progress``)."""
+    from pact_drake.run.quiet import apply_inherited
+
+    apply_inherited()
     for var in ("OMP_NUM_THREADS", "MKL_NUM_THREADS", "OPENBLAS_NUM_THREADS"):
         os.environ.setdefault(var, "1")
     os.environ.setdefault("TOKENIZERS_PARALLELISM", "false")
@@ -100,9 +110,13 @@ def run_spec(spec_dict: dict[str, Any], out_dir: str, resume: bool = True,
 
 def _ray_run_spec(spec_dict: dict[str, Any], out_dir: str, resume: bool = True,
                   log: str = "none"):
-    """``run_spec`` in a Ray worker, with the same thread limits as local workers."""
+    """``run_spec`` in a Ray worker, with the same thread limits as local workers; the
+    result names the node."""
+    import ray
+
     _limit_threads()
-    return run_spec(spec_dict, out_dir, resume, log)
+    return {**run_spec(spec_dict, out_dir, resume, log),
+            "node": ray.get_runtime_context().get_node_id()}
 
 
 def _child(conn, runner: Callable, spec_dict: dict[str, Any], out_dir: str,
@@ -181,10 +195,27 @@ def _run_local(dicts: list[dict[str, Any]], out: str, resume: bool, workers: int
                               f"({attempts[i]} attempts)"})
 
 
+def describe_sweep(specs: Sequence[EpisodeSpec], scenarios: Sequence[Any],
+                   out_dir: str | Path) -> list[str]:
+    """The lines of a dry run: each episode's run folder, days x steps, fidelity, then
+    the totals (``scenarios``: each spec's loaded scenario, in order). Writes nothing."""
+    lines = []
+    total = 0
+    for spec, scenario in zip(specs, scenarios, strict=True):
+        ep = scenario.episode
+        steps = ep.days * ep.steps_per_day
+        total += steps
+        lines.append(f"  {Path(out_dir) / spec.run_name}  {ep.days} d x {ep.steps_per_day} "
+                     f"steps = {steps} steps  fidelity {ep.fidelity}")
+    lines.append(f"{len(specs)} episodes, {total} steps (dry run: nothing written to "
+                 f"{out_dir})")
+    return lines
+
+
 def _outcome(d: dict[str, Any]) -> EpisodeOutcome:
     return EpisodeOutcome(spec=EpisodeSpec.from_dict(d["spec"]), run_dir=d["run_dir"],
                           wall_time_s=d["wall_time_s"], steps=d["steps"], summary=d["summary"],
-                          error=d["error"])
+                          error=d["error"], node=d.get("node"))
 
 
 def _ray(address: str):
@@ -196,6 +227,38 @@ def _ray(address: str):
             "node ('pip install \"ray[default]\"') or run locally with --workers N"
         ) from None
     return ray
+
+
+RAY_RETRIES = 2  # Ray re-runs a task whose worker process or node died this often
+ENV_PREFIXES = ("PACT_", "OPENAI_", "HF_", "TRANSFORMERS_")  # sent with every Ray task
+
+
+def _run_ray(address: str, dicts: list[dict[str, Any]], out: str, resume: bool, log: str,
+             done: Callable[[int, dict[str, Any]], None]) -> None:
+    """Every spec as a Ray task on the cluster at ``address``; lost workers retried."""
+    ray = _ray(address)
+    env = {k: v for k, v in os.environ.items() if k.startswith(ENV_PREFIXES)}
+    ray.init(address=address, ignore_reinit_error=True, runtime_env={"env_vars": env})
+    try:
+        remote = ray.remote(num_cpus=1, max_calls=1, max_retries=RAY_RETRIES,
+                            retry_exceptions=False)(_ray_run_spec)
+        pending = {remote.remote(d, out, resume, log): i for i, d in enumerate(dicts)}
+        while pending:
+            ready, _ = ray.wait(list(pending), num_returns=1)
+            for ref in ready:
+                i = pending.pop(ref)
+                try:
+                    result = ray.get(ref)
+                except ray.exceptions.RayError as exc:  # worker or node lost, retries spent
+                    spec = EpisodeSpec.from_dict(dicts[i])
+                    result = {"spec": dicts[i], "run_dir": str(Path(out) / spec.run_name),
+                              "wall_time_s": 0.0, "steps": 0, "summary": None,
+                              "error": f"WorkerCrash: the Ray task failed "
+                                       f"({RAY_RETRIES + 1} attempts): "
+                                       f"{type(exc).__name__}: {str(exc)[:300]}"}
+                done(i, result)
+    finally:
+        ray.shutdown()
 
 
 def run_specs(
@@ -241,14 +304,7 @@ def run_specs(
 
     try:
         if ray_address is not None:
-            ray = _ray(ray_address)
-            ray.init(address=ray_address, ignore_reinit_error=True)
-            remote = ray.remote(num_cpus=1, max_calls=1)(_ray_run_spec)
-            pending = {remote.remote(d, out, resume, log): i for i, d in enumerate(dicts)}
-            while pending:
-                ready, _ = ray.wait(list(pending), num_returns=1)
-                for ref in ready:
-                    done(pending.pop(ref), ray.get(ref))
+            _run_ray(ray_address, dicts, str(Path(out).resolve()), resume, log, done)
         else:
             # Every episode in a fresh spawn process (one per task), serial or not:
             # identical conditions whatever the worker count.

@@ -1,6 +1,7 @@
 """LLM backends: one chat protocol, an OpenAI-compatible client, an in-process llama.cpp model."""
 
 from .base import (
+    BACKEND_FILE,
     BackendError,
     CachedBackend,
     CallCounter,
@@ -8,12 +9,17 @@ from .base import (
     ChatBackend,
     ChatRequest,
     ChatResponse,
+    TextChat,
     TokenLogprob,
+    backend_url,
+    known_model,
     request_key,
+    write_json_atomic,
 )
 from .gguf import llama_cpp_available, smollm2_gguf_path
 
 __all__ = [
+    "BACKEND_FILE",
     "BackendError",
     "CachedBackend",
     "CallCounter",
@@ -21,8 +27,12 @@ __all__ = [
     "ChatBackend",
     "ChatRequest",
     "ChatResponse",
+    "TextChat",
     "TokenLogprob",
+    "backend_url",
+    "known_model",
     "request_key",
+    "write_json_atomic",
     "llama_cpp_available",
     "smollm2_gguf_path",
     "make_backend",

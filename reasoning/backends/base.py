@@ -9,13 +9,20 @@ Wrappers compose around any backend:
 
 - :class:`CachedBackend` stores every response on disk, keyed by a canonical
   JSON hash of (backend model id, full request), so a sweep can be replayed
-  without a server (``mode="replay_only"`` raises on a miss).
-- :class:`CallCounter` counts calls, tokens and wall seconds; a policy resets
-  it at the start of every decision.
+  without a server (``mode="replay_only"`` raises on a miss, naming the prompt
+  key). The directory's ``backend.json`` names the model and server that
+  answered, so a replay needs neither.
+- :class:`CallCounter` counts calls, tokens and wall seconds and names the model
+  and server that answered; a policy resets it at the start of every decision.
+- :class:`TextChat` is the plain ``messages -> text`` call of a backend, for
+  callers that cannot import this package (the LLM-driven person in ``human/``).
+
+Every file here is written atomically (:func:`write_json_atomic`).
 """
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import hashlib
 import json
@@ -142,6 +149,38 @@ def request_key(model_id: str, request: ChatRequest) -> str:
 
 
 CACHE_MODES = ("read_write", "replay_only")
+BACKEND_FILE = "backend.json"  # in a cache directory: the model and server that answered
+
+
+def write_json_atomic(path: Path, data: Any) -> None:
+    """Write ``data`` as JSON to ``path`` so that a concurrent reader never sees half a file."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as f:
+            json.dump(data, f, ensure_ascii=False)
+        os.replace(tmp, path)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            os.unlink(tmp)
+        raise
+
+
+def backend_url(backend: Any) -> str:
+    """Where a backend's answers come from (its ``base_url``), '' when it does not say."""
+    return str(getattr(backend, "base_url", "") or "")
+
+
+def known_model(backend: Any) -> str | None:
+    """A backend's model id where it is known without asking a server, else None."""
+    while backend is not None:
+        for attr in ("_model_id", "_model"):  # CachedBackend, OpenAIBackend (lazy ids)
+            if getattr(backend, attr, None):
+                return str(getattr(backend, attr))
+        if isinstance(vars(backend).get("model_id"), str):  # a plain attribute: llama.cpp
+            return vars(backend)["model_id"]
+        backend = getattr(backend, "inner", None)
+    return None
 
 
 class CachedBackend:
@@ -149,7 +188,9 @@ class CachedBackend:
 
     ``mode="read_write"``: hits come from disk, misses go to ``inner`` and are
     stored. ``mode="replay_only"``: nothing reaches a server (``inner`` may be
-    None, then ``model_id`` must be given); a miss raises :class:`BackendError`.
+    None); a miss raises :class:`BackendError` (kind ``cache_miss``) naming the
+    prompt key. Without ``inner`` the model id is ``model_id`` or, when that is
+    None, the one the directory's ``backend.json`` recorded.
     """
 
     def __init__(
@@ -162,14 +203,22 @@ class CachedBackend:
     ) -> None:
         if mode not in CACHE_MODES:
             raise ValueError(f"CachedBackend mode must be one of {CACHE_MODES}, got {mode!r}")
-        if inner is None and (mode != "replay_only" or model_id is None):
-            raise ValueError(
-                "CachedBackend without an inner backend needs replay_only and model_id"
-            )
+        if inner is None and mode != "replay_only":
+            raise ValueError("CachedBackend without an inner backend needs mode replay_only")
         self.inner = inner
         self.mode = mode
         self.directory = Path(directory)
-        self.directory.mkdir(parents=True, exist_ok=True)
+        self._recorded = self._read_backend_file()
+        if inner is None and model_id is None:
+            models = sorted({m["model"] for m in self._recorded})
+            if len(models) != 1:
+                found = f"models {models}" if models else f"no {BACKEND_FILE}"
+                raise ValueError(
+                    f"replay_only cache {self.directory}: {found}; name the model "
+                    "(model_id, PACT_LLM_MODEL) to replay")
+            model_id = models[0]
+        if mode == "read_write":
+            self.directory.mkdir(parents=True, exist_ok=True)
         self._model_id = model_id  # None: asked of ``inner`` on first use (no call here)
         self.supports_vision = bool(getattr(inner, "supports_vision", False))
         self.hits = 0
@@ -181,12 +230,42 @@ class CachedBackend:
             self._model_id = self.inner.model_id  # type: ignore[union-attr]
         return self._model_id
 
-    def _path(self, key: str) -> Path:
+    @property
+    def base_url(self) -> str:
+        """The server behind the cache: ``inner``'s, else the one recorded for the model."""
+        if self.inner is not None:
+            return backend_url(self.inner)
+        urls = [m.get("base_url", "") for m in self._recorded if m["model"] == self.model_id]
+        return urls[0] if urls else ""
+
+    def _read_backend_file(self) -> list[dict[str, str]]:
+        path = self.directory / BACKEND_FILE
+        if not path.is_file():
+            return []
+        try:
+            entries = json.loads(path.read_text(encoding="utf-8"))["backends"]
+            return [{"model": str(e["model"]), "base_url": str(e.get("base_url", ""))}
+                    for e in entries]
+        except (OSError, ValueError, KeyError, TypeError) as exc:
+            raise BackendError(f"corrupt {path}: {exc}", kind="cache_miss") from exc
+
+    def _note_backend(self) -> None:
+        entry = {"model": self.model_id, "base_url": self.base_url}
+        if entry in self._recorded:
+            return
+        self._recorded = [*self._read_backend_file(), entry]  # another process may add one
+        unique = [dict(t) for t in dict.fromkeys(tuple(sorted(e.items()))
+                                                 for e in self._recorded)]
+        write_json_atomic(self.directory / BACKEND_FILE, {"backends": unique})
+        self._recorded = unique
+
+    def path_of(self, key: str) -> Path:
+        """The file of one prompt key."""
         return self.directory / key[:2] / f"{key}.json"
 
     def complete(self, request: ChatRequest) -> ChatResponse:
         key = request_key(self.model_id, request)
-        path = self._path(key)
+        path = self.path_of(key)
         if path.exists():
             try:
                 stored = json.loads(path.read_text(encoding="utf-8"))
@@ -197,22 +276,21 @@ class CachedBackend:
             return dataclasses.replace(response, cached=True)
         if self.mode == "replay_only" or self.inner is None:
             raise BackendError(
-                f"replay_only cache {self.directory} has no entry {key[:12]} for model "
-                f"'{self.model_id}' (first message: {_preview(request)})",
+                f"replay_only cache {self.directory} has no entry for prompt key {key} "
+                f"(model '{self.model_id}', last message {_preview(request)}): this request "
+                "was never recorded; record it first (--llm-cache read_write with a server)",
                 kind="cache_miss",
             )
         response = self.inner.complete(request)
         self.misses += 1
         record = {
             "model": self.model_id,
+            "base_url": self.base_url,
             "request": request.to_json(),
             "response": response.to_json(),
         }
-        path.parent.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".tmp")
-        with os.fdopen(fd, "w", encoding="utf-8") as f:
-            json.dump(record, f, ensure_ascii=False)
-        os.replace(tmp, path)  # atomic: a concurrent reader never sees half a file
+        self._note_backend()
+        write_json_atomic(path, record)
         return response
 
 
@@ -230,15 +308,21 @@ class CallStats:
     completion_tokens: int = 0
     llm_seconds: float = 0.0
     errors: list[str] = field(default_factory=list)
+    model: str | None = None  # the model id that answered (None: no call answered)
+    base_url: str = ""  # the server that answered
 
     def as_info(self) -> dict[str, Any]:
-        return {
+        info: dict[str, Any] = {
             "calls": self.calls,
             "cached_calls": self.cached_calls,
             "prompt_tokens": self.prompt_tokens,
             "completion_tokens": self.completion_tokens,
             "llm_seconds": round(self.llm_seconds, 4),
         }
+        if self.model is not None:
+            info["llm_model"] = self.model
+            info["llm_url"] = self.base_url
+        return info
 
 
 class CallCounter:
@@ -256,6 +340,10 @@ class CallCounter:
     @property
     def model_id(self) -> str:
         return self.inner.model_id
+
+    @property
+    def base_url(self) -> str:
+        return backend_url(self.inner)
 
     def reset(self) -> None:
         with self._lock:
@@ -277,4 +365,23 @@ class CallCounter:
             self.stats.prompt_tokens += response.prompt_tokens
             self.stats.completion_tokens += response.completion_tokens
             self.stats.llm_seconds += time.perf_counter() - t0
+            self.stats.model = self.inner.model_id  # resolved by the call that answered
+            self.stats.base_url = backend_url(self.inner)
         return response
+
+
+class TextChat:
+    """``chat(messages, temperature=, max_tokens=, seed=) -> text`` through a backend."""
+
+    def __init__(self, backend: ChatBackend) -> None:
+        self.backend = backend
+
+    @property
+    def model_id(self) -> str:
+        return self.backend.model_id
+
+    def __call__(self, messages: list[Message], *, temperature: float, max_tokens: int,
+                 seed: int) -> str:
+        request = ChatRequest(messages=tuple(messages), temperature=temperature, seed=seed,
+                              max_tokens=max_tokens)
+        return self.backend.complete(request).text

@@ -47,6 +47,7 @@ class LlamaCppBackend:
         use_plain_cpu_buffers()
         self.model_path = path
         self.model_id = os.path.basename(path)
+        self.base_url = f"in-process llama.cpp: {path}"  # no server; where answers come from
         with contextlib.redirect_stderr(io.StringIO()):
             self._llm = Llama(
                 model_path=path,

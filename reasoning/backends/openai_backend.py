@@ -1,9 +1,11 @@
 """A backend for any OpenAI-compatible chat-completions server (vLLM, llama_cpp.server).
 
 Settings come from the arguments, else the environment:
-``PACT_LLM_BASE_URL`` (e.g. ``http://127.0.0.1:8000/v1``), ``PACT_LLM_MODEL``
-(else the first model the server lists), ``PACT_LLM_API_KEY`` (vLLM ignores it
-unless started with ``--api-key``), ``PACT_LLM_VISION=1`` for a server whose
+``PACT_LLM_BASE_URL`` (e.g. ``http://127.0.0.1:8000/v1``; where it is unset,
+the OpenAI client's own ``OPENAI_BASE_URL``), ``PACT_LLM_MODEL``
+(else the first model the server lists), ``PACT_LLM_API_KEY`` (else
+``OPENAI_API_KEY``; vLLM ignores it unless started with ``--api-key``),
+``PACT_LLM_VISION=1`` for a server whose
 model accepts images, ``PACT_LLM_TIMEOUT_S`` (seconds per request, default 60) and
 ``PACT_LLM_RETRIES`` (retries after the first try, default 2). Each retry is logged
 as a warning, so a server that accepts but never answers is not silent.
@@ -39,6 +41,11 @@ def _env_number(name: str, default: float, cast: type, lo: float) -> float:
     return value
 
 
+def env_base_url() -> str | None:
+    """``PACT_LLM_BASE_URL``, else ``OPENAI_BASE_URL``, else None."""
+    return os.environ.get("PACT_LLM_BASE_URL") or os.environ.get("OPENAI_BASE_URL") or None
+
+
 @dataclass(frozen=True)
 class OpenAIBackendConfig:
     """Connection settings; None fields fall back to the PACT_LLM_* environment."""
@@ -71,11 +78,10 @@ class OpenAIBackend:
             raise BackendError(f"timeout_s must be > 0 and max_retries >= 0, got "
                                f"{cfg.timeout_s} and {cfg.max_retries}", kind="config")
         self.config = cfg
-        self.base_url = (
-            cfg.base_url or os.environ.get("PACT_LLM_BASE_URL") or DEFAULT_BASE_URL
-        ).rstrip("/")
+        self.base_url = (cfg.base_url or env_base_url() or DEFAULT_BASE_URL).rstrip("/")
         self._model = cfg.model or os.environ.get("PACT_LLM_MODEL") or None
-        api_key = cfg.api_key or os.environ.get("PACT_LLM_API_KEY") or "EMPTY"
+        api_key = (cfg.api_key or os.environ.get("PACT_LLM_API_KEY")
+                   or os.environ.get("OPENAI_API_KEY") or "EMPTY")
         vision = cfg.vision
         if vision is None:
             vision = os.environ.get("PACT_LLM_VISION", "0").lower() in ("1", "true", "yes")
@@ -198,7 +204,8 @@ class OpenAIBackend:
         elif kind == "unreachable":
             message = (
                 f"LLM server at {self.base_url} is unreachable ({tries} tries): {_short(last)}. "
-                "Start one (python -m reasoning.backends.server) or set PACT_LLM_BASE_URL."
+                "Start one (python -m reasoning.backends.server) or set PACT_LLM_BASE_URL "
+                "(or OPENAI_BASE_URL)."
             )
         else:
             message = (
