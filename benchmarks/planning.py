@@ -153,6 +153,22 @@ def needs_goals(seed: int) -> list[tuple[str, Goal]]:
     return goals
 
 
+def random_goals(n: int, seed: int) -> list[tuple[str, Goal]]:
+    """``n`` uniformly random (object, other receptacle) pairs across the scenes, feasible
+    or not: the feasibility check's declines among them are what the planner is tried on."""
+    rng = np.random.default_rng([seed, 23])
+    catalogs = {scene: load_scene(scene) for scene in list_scenes()}
+    scenes = sorted(catalogs)
+    goals = []
+    for k in range(n):
+        cat = catalogs[scenes[k % len(scenes)]]
+        obj = cat.objects[int(rng.integers(len(cat.objects)))]
+        targets = [r for r in cat.receptacles if r.id != obj.receptacle]
+        target = targets[int(rng.integers(len(targets)))]
+        goals.append((cat.name, Goal("pick_place", obj.id, target.id)))
+    return goals
+
+
 def sample(goals: list, count: int, seed: int) -> list:
     """``count`` of ``goals`` drawn without replacement from the seed (all if 0 or more)."""
     if count <= 0 or count >= len(goals):
@@ -329,11 +345,13 @@ def _declines(checked: dict[str, list], total: int) -> None:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--goals", default="feasible", choices=["feasible", "needs"],
+    parser.add_argument("--goals", default="feasible", choices=["feasible", "needs", "random"],
                         help="feasible: goals passing the feasibility rule; needs: the "
-                             "people's own Type 1 tasks")
+                             "people's own Type 1 tasks; random: 1000 random pairs, "
+                             "feasible or not (to test the check's declines)")
     parser.add_argument("--count", type=int, default=None,
-                        help="goals (feasible: default 100; needs: default 0 = all)")
+                        help="goals run (feasible: default 100; needs: default 0 = all; "
+                             "random: default 0 = none, only the declined ones verified)")
     parser.add_argument("--fidelity", default="both", choices=["both", "physics", "kinematic"])
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--verify-declined", type=int, default=20,
@@ -346,15 +364,18 @@ def main() -> None:
         goals = feasible_goals(100 if args.count is None else args.count, args.seed)
         total = len(goals)
     else:
-        everything = needs_goals(args.seed)
+        everything = needs_goals(args.seed) if args.goals == "needs" \
+            else random_goals(1000, args.seed)
         total = len(everything)
-        goals = sample(everything, args.count or 0, args.seed)
+        count = args.count or 0
+        goals = sample(everything, count, args.seed) \
+            if args.goals == "needs" or count > 0 else []
     checked = check_all(goals if args.goals == "feasible" else everything)
     verify = sample(checked["declined_goals"], args.verify_declined, args.seed) \
         if args.verify_declined > 0 else []
     fidelities = ["kinematic", "physics"] if args.fidelity == "both" else [args.fidelity]
     results = {f: run(f, goals, args.seed, args.set, verify) for f in fidelities}
-    print(f"\n{len(goals)} {args.goals} goals (of {total}) across "
+    print(f"\n{len(goals)} {args.goals} goals run (of {total}) across "
           f"{len({s for s, _ in goals})} scenes, seed {args.seed}"
           + (f", overrides {' '.join(args.set)}" if args.set else ""))
     _table(results, fidelities)

@@ -238,30 +238,63 @@ def _not_graspable(kind: ObjectKind, rec: Receptacle, cands) -> Verdict | None:
     return Verdict(False, "not_graspable", f"object '{kind.name}' not graspable: {why}")
 
 
+def _others_on(catalog: SceneCatalog, kinds: dict[str, ObjectKind], rec: Receptacle,
+               exclude: str, positions: Positions | None) -> list[tuple[float, float, float]]:
+    """(u, v, footprint radius) in ``rec``'s surface frame of the objects resting on it."""
+    out = []
+    for o in catalog.objects:
+        if o.id == exclude:
+            continue
+        other = kinds[o.kind]
+        if positions is None or o.id not in positions:
+            if o.receptacle != rec.id:
+                continue
+            p = resting_pose(catalog, kinds, o.id)[0]
+        else:
+            p = positions[o.id]
+            if abs(p[2] - other.size[2] / 2 - rec.center[2]) > 0.05:
+                continue
+        u, v = world_to_surface(rec, (p[0], p[1]))
+        if abs(u) <= rec.extent[0] / 2 + 0.05 and abs(v) <= rec.extent[1] / 2 + 0.05:
+            out.append((u, v, footprint_radius(other)))
+    return out
+
+
 def free_spot(catalog: SceneCatalog, kinds: dict[str, ObjectKind], rec: Receptacle,
               kind: ObjectKind, exclude: str, config: PlanningConfig,
               positions: Positions | None = None) -> bool:
-    """Some spot of ``rec``'s surface holds the object's footprint, in from the edges and
-    clear of the other objects resting there (a grid over the whole surface).
+    """Some spot of ``rec``'s surface holds the object's footprint (a box's rectangle at
+    one of four yaws, a round object's circle) in from the edges and clear of the other
+    objects resting there (their footprint circles): a 2 cm grid over the whole surface.
     ``positions``: object centres now (default: their catalog resting poses)."""
-    radius = footprint_radius(kind)
-    margin = radius + config.place_edge_margin_m
-    hx, hy = rec.extent[0] / 2 - margin, rec.extent[1] / 2 - margin
-    if hx < 0 or hy < 0:
-        return False
-    u = np.arange(-hx, hx + 1e-9, SPOT_GRID_M) if hx > 0 else np.zeros(1)
-    v = np.arange(-hy, hy + 1e-9, SPOT_GRID_M) if hy > 0 else np.zeros(1)
-    uu, vv = np.meshgrid(u, v, indexing="ij")
-    free = np.ones(uu.shape, bool)
-    for o in catalog.objects:
-        if o.id == exclude or _support(catalog, kinds, o.id, positions) != rec.id:
+    others = _others_on(catalog, kinds, rec, exclude, positions)
+    gap = config.object_clearance_m
+    box = kind.shape == "box"
+    half = np.array(kind.size[:2]) / 2 if box else np.full(2, kind.size[0] / 2)
+    for yaw in (0.0, math.pi / 2, math.pi / 4, 3 * math.pi / 4) if box else (0.0,):
+        c, s = abs(math.cos(yaw)), abs(math.sin(yaw))
+        ext = (c * half[0] + s * half[1], s * half[0] + c * half[1])
+        hx = rec.extent[0] / 2 - ext[0] - config.place_edge_margin_m
+        hy = rec.extent[1] / 2 - ext[1] - config.place_edge_margin_m
+        if hx < 0 or hy < 0:
             continue
-        other = kinds[o.kind]
-        p = _position(catalog, kinds, o.id, positions)
-        ou, ov = world_to_surface(rec, (p[0], p[1]))
-        r = 0.5 * math.hypot(other.size[0], other.size[1]) + radius + config.object_clearance_m
-        free &= (uu - ou) ** 2 + (vv - ov) ** 2 > r * r
-    return bool(free.any())
+        uu, vv = np.meshgrid(np.arange(-hx, hx + 1e-9, SPOT_GRID_M) if hx > 0 else [0.0],
+                             np.arange(-hy, hy + 1e-9, SPOT_GRID_M) if hy > 0 else [0.0],
+                             indexing="ij")
+        free = np.ones(uu.shape, bool)
+        for ou, ov, r in others:
+            du, dv = ou - uu, ov - vv
+            if box:  # the other's centre in the object's frame, distance to its rectangle
+                x = math.cos(yaw) * du + math.sin(yaw) * dv
+                y = -math.sin(yaw) * du + math.cos(yaw) * dv
+                dist = np.hypot(np.maximum(np.abs(x) - half[0], 0.0),
+                                np.maximum(np.abs(y) - half[1], 0.0))
+            else:
+                dist = np.maximum(np.hypot(du, dv) - half[0], 0.0)
+            free &= dist > r + gap
+        if free.any():
+            return True
+    return False
 
 
 def _position(catalog: SceneCatalog, kinds: dict[str, ObjectKind], object_id: str,
