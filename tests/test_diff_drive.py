@@ -173,6 +173,13 @@ def test_torso_moves_at_its_own_pace_and_the_base_waits_for_it():
     assert np.max(np.abs(v[:, 3])) <= 0.1 + 1e-9
     for t in np.linspace(0.0, base.end_time(), 23):  # the base part is unchanged
         np.testing.assert_allclose(traj.value(t).ravel()[:3], base.value(t).ravel(), atol=1e-9)
+    # Lowered a little during a long drive: the drive sets the duration.
+    long = time_profile(np.array([[0.0, 0.0, 0.0], [4.0, 0.0, 0.0]]), UNIT, margin=1.0)
+    down = add_torso(long, 0.3, 0.25, 0.1, 0.15)
+    assert down.end_time() == pytest.approx(long.end_time())
+    _, q, v, _ = _samples(down)
+    assert np.all(np.diff(q[:, 3]) <= 1e-12) and q[-1, 3] == pytest.approx(0.25, abs=1e-3)
+    assert down.value(down.end_time()).ravel()[3] == pytest.approx(0.25)
 
 
 # ---------------------------------------------------------------- real runs
@@ -208,7 +215,10 @@ class RecordingExecutor(AssistanceExecutor):
 
 
 def _run(fidelity: str):
-    scenario = load_scenario("default", ["station.scene=apartment"])
+    # Generous OMPL limits (wall clock): the test is about the motion, not planning speed.
+    scenario = load_scenario("default", ["station.scene=apartment",
+                                         "planning.base_time_limit_s=30",
+                                         "planning.arm_time_limit_s=30"])
     executor = RecordingExecutor(build_assistance_station(scenario), scenario.planning, SEED,
                                  fidelity)
     plans, outcomes = [], []
