@@ -22,6 +22,7 @@ from planners.collision import PlanningWorld
 from planners.config import PlanningConfig
 from planners.ompl_util import (
     PlanningTimeout,
+    covered_validity,
     path_valid,
     plan_path,
     planner_class,
@@ -119,6 +120,7 @@ class ArmPlanner:
             goals=goals,
             planner=self.config.arm_planner,
             time_limit_s=self.config.arm_time_limit_s,
+            check_budget=self.config.arm_check_budget,
             edge_step=step,
             seed=problem_seed(self.seed, name),
             name=name,
@@ -133,7 +135,7 @@ class ArmPlanner:
             if p is not None
         ]
         path = shortcut(np.vstack(parts), valid, step / 2)
-        timed = self.retime(path, valid, name)
+        timed = self.retime(path, covered_validity(path, valid, step / 4), name)
         return ArmPlan(path, timed, time.perf_counter() - started)
 
     def plan_direct(self, q_start: np.ndarray, q_goals: list[np.ndarray], name: str) -> ArmPlan:
@@ -149,11 +151,13 @@ class ArmPlanner:
             goals=[np.asarray(g)[idx] for g in q_goals],
             planner=self.config.arm_planner,
             time_limit_s=self.config.arm_time_limit_s,
+            check_budget=self.config.arm_check_budget,
             edge_step=self.config.edge_step_rad,
             seed=problem_seed(self.seed, name),
             name=name,
         )
-        timed = self.retime(path, valid, name)
+        timed = self.retime(path, covered_validity(path, valid, self.config.edge_step_rad / 4),
+                            name)
         return ArmPlan(path, timed, time.perf_counter() - started)
 
     def straight(
@@ -172,7 +176,8 @@ class ArmPlanner:
         path = np.vstack([np.asarray(q)[idx] for q in [q_start, *waypoints]])
         if check and not path_valid(path, valid, self.config.edge_step_rad):
             raise PlanningTimeout(name, 0.0, "straight motion collides")
-        timed = self.retime(path, valid if check else None, name)
+        covered = covered_validity(path, valid, self.config.edge_step_rad / 4)
+        timed = self.retime(path, covered if check else None, name)
         return ArmPlan(path, timed, time.perf_counter() - started)
 
     def retime(self, path: np.ndarray, valid, name: str) -> RetimeResult:

@@ -12,9 +12,17 @@ class PlanningConfig:
     Attributes:
         arm_planner: any OMPL geometric planner name (RRTConnect, RRTstar, PRM, ...).
         base_planner: OMPL planner for the base (x, y, yaw).
-        arm_time_limit_s: OMPL solve time limit per arm motion.
-        base_time_limit_s: OMPL solve time limit per base motion.
+        arm_time_limit_s: wall-clock cap of one OMPL arm solve (a safety net: the
+            check budget ends a solve first on any machine that is not overloaded).
+        base_time_limit_s: wall-clock cap of one OMPL base solve.
+        arm_check_budget: collision checks one OMPL arm solve may spend; the search
+            ends there, so a plan depends on the seed, not on the machine's load.
+        base_check_budget: collision checks one OMPL base solve may spend.
         padding_m: collision padding around the robot's geometry.
+        collision_threads: threads of a batch of collision checks (1: no OpenMP
+            threads; more pays only on cores nothing else uses).
+        person_clearance_m: the least distance kept between the robot (and what it
+            holds) and the person's body in every plan.
         edge_step_rad: joint-space resolution of edge collision checks.
         base_edge_step_m: resolution of base edge checks (m, and rad of yaw).
         base_corner_cuts_m: corner roundings tried when timing a base path (the
@@ -45,9 +53,13 @@ class PlanningConfig:
 
     arm_planner: str = "RRTConnect"
     base_planner: str = "RRTConnect"
-    arm_time_limit_s: float = 2.0
-    base_time_limit_s: float = 3.0
+    arm_time_limit_s: float = 10.0
+    base_time_limit_s: float = 15.0
+    arm_check_budget: int = 25_000
+    base_check_budget: int = 40_000
     padding_m: float = 0.01
+    person_clearance_m: float = 0.1
+    collision_threads: int = 1
     edge_step_rad: float = 0.05
     base_edge_step_m: float = 0.05
     base_corner_cuts_m: tuple[float, ...] = (0.4, 0.15)

@@ -23,6 +23,7 @@ import atexit
 import hashlib
 import os
 import sys
+import time
 from collections.abc import Callable, Sequence
 
 import numpy as np
@@ -44,10 +45,11 @@ PLANNER_NAMES: tuple[str, ...] = tuple(
 class PlanningTimeout(RuntimeError):
     """OMPL found no path within its time limit; ``goal`` names the motion."""
 
-    def __init__(self, goal: str, time_limit_s: float, detail: str = "") -> None:
+    def __init__(self, goal: str, time_limit_s: float, detail: str = "",
+                 limit: str | None = None) -> None:
         self.goal = goal
         self.time_limit_s = time_limit_s
-        msg = f"no path to '{goal}' within {time_limit_s:.2f} s"
+        msg = f"no path to '{goal}' within {limit or f'{time_limit_s:.2f} s'}"
         super().__init__(msg + (f" ({detail})" if detail else ""))
 
 
@@ -108,6 +110,7 @@ def plan_path(
     seed: int,
     name: str,
     simplify: bool = True,
+    check_budget: int | None = None,
 ) -> np.ndarray:
     """Plan a collision-free joint-space path from ``start`` to any of ``goals``.
 
@@ -115,6 +118,12 @@ def plan_path(
     (in the space's units). Returns the (simplified) path as an (n, dim) array
     whose first row is ``start`` and whose last row is one of ``goals``.
     Raises InvalidEndpoint or PlanningTimeout.
+
+    ``check_budget``: a solve stops after this many configuration checks, so
+    that its result depends on the seed and the problem only, never on the
+    machine's speed or load; ``time_limit_s`` then only caps a pathological
+    solve (a solve stopped by it says so). Without a budget the wall clock
+    decides, as OMPL's own ``solve(seconds)`` does.
     """
     lower = np.asarray(lower, float)
     upper = np.asarray(upper, float)
@@ -138,7 +147,7 @@ def plan_path(
     def solve(step: float, problem_seed: int) -> np.ndarray:
         return _solve_once(
             lower, upper, is_valid, start, goals, planner, time_limit_s, step,
-            problem_seed, name, simplify,
+            problem_seed, name, simplify, check_budget,
         )
 
     for attempt in range(3):
@@ -154,11 +163,61 @@ def plan_path(
     raise PlanningTimeout(name, time_limit_s, "paths found graze obstacles between checks")
 
 
+class CheckBudget:
+    """A validity function that counts its configurations, and OMPL's termination
+    condition on that count (or on a wall-clock cap)."""
+
+    def __init__(self, is_valid: Callable[[np.ndarray], bool], budget: int | None,
+                 time_limit_s: float) -> None:
+        self.is_valid = is_valid
+        self.budget = budget
+        self.time_limit_s = time_limit_s
+        self.used = 0
+        self.deadline = 0.0
+        self.out_of_time = False
+        batch = getattr(is_valid, "batch", None)
+        if batch is not None:
+            self.batch = self._batch
+        self._inner_batch = batch
+
+    def __call__(self, q: np.ndarray) -> bool:
+        self.used += 1
+        return bool(self.is_valid(q))
+
+    def _batch(self, X: np.ndarray) -> np.ndarray:
+        self.used += len(X)
+        return self._inner_batch(X)
+
+    def condition(self) -> ob.PlannerTerminationCondition:
+        self.deadline = time.perf_counter() + self.time_limit_s
+
+        def stop() -> bool:
+            if self.budget is not None and self.used >= self.budget:
+                return True
+            if time.perf_counter() > self.deadline:
+                self.out_of_time = True
+                return True
+            return False
+
+        return ob.PlannerTerminationCondition(stop)
+
+    def limit(self) -> str:
+        """What stopped the solve, for PlanningTimeout."""
+        if self.budget is None:
+            return f"{self.time_limit_s:.2f} s"
+        if self.out_of_time:
+            return f"the {self.time_limit_s:.2f} s cap ({self.used} of {self.budget} checks)"
+        return f"{self.budget} collision checks"
+
+
 def _solve_once(
-    lower, upper, is_valid, start, goals, planner, time_limit_s, edge_step, seed, name, simplify
+    lower, upper, is_valid, start, goals, planner, time_limit_s, edge_step, seed, name, simplify,
+    check_budget=None,
 ) -> np.ndarray:
     dim = lower.size
     seed_ompl(seed)
+    counter = CheckBudget(is_valid, check_budget, time_limit_s)
+    search_valid: Callable[[np.ndarray], bool] = counter
     space = ob.RealVectorStateSpace(dim)
     bounds = ob.RealVectorBounds(dim)
     for i in range(dim):
@@ -171,14 +230,14 @@ def _solve_once(
     def valid(state) -> bool:
         for i in range(dim):
             buffer[i] = state[i]
-        return bool(is_valid(buffer))
+        return bool(search_valid(buffer))
 
     si.setStateValidityChecker(valid)
     si.setup()
     extent = si.getMaximumExtent()
     si.setStateValidityCheckingResolution(min(0.5, edge_step / max(extent, 1e-9)))
     if getattr(is_valid, "batch", None) is not None:
-        validator = BatchMotionValidator(si, dim, is_valid, edge_step)
+        validator = BatchMotionValidator(si, dim, counter, edge_step)
         si.setMotionValidator(validator)
     si.setup()
 
@@ -195,9 +254,9 @@ def _solve_once(
     algo = planner_class(planner)(si)
     algo.setProblemDefinition(pdef)
     algo.setup()
-    status = algo.solve(float(time_limit_s))
+    status = algo.solve(counter.condition())
     if str(status) != "Exact solution":
-        raise PlanningTimeout(name, time_limit_s, str(status))
+        raise PlanningTimeout(name, time_limit_s, str(status), counter.limit())
     path = pdef.getSolutionPath()
     if simplify:
         # A couple of OMPL's cheap passes (vertex reduction, shortcuts between points
@@ -288,6 +347,54 @@ def path_valid(path: np.ndarray, is_valid: Callable[[np.ndarray], bool], step: f
     if not is_valid(path[0]):
         return False
     return all(_edge_valid(path[k], path[k + 1], is_valid, step) for k in range(len(path) - 1))
+
+
+def distance_to_polyline(X: np.ndarray, path: np.ndarray) -> np.ndarray:
+    """Euclidean distance of each row of ``X`` to the polyline through ``path``'s rows."""
+    X = np.atleast_2d(X)
+    if len(path) == 1:
+        return np.linalg.norm(X - path[0], axis=1)
+    A, D = path[:-1], np.diff(path, axis=0)
+    lengths2 = np.maximum(np.einsum("kd,kd->k", D, D), 1e-18)
+    rel = X[:, None, :] - A[None, :, :]  # (m, k, d)
+    t = np.clip(np.einsum("mkd,kd->mk", rel, D) / lengths2, 0.0, 1.0)
+    gap = rel - t[:, :, None] * D[None, :, :]
+    return np.sqrt(np.min(np.einsum("mkd,mkd->mk", gap, gap), axis=1))
+
+
+def covered_validity(
+    path: np.ndarray, is_valid: Callable[[np.ndarray], bool], tolerance: float
+) -> Callable[[np.ndarray], bool]:
+    """``is_valid`` for a trajectory timed along ``path``, whose edges are checked already.
+
+    A configuration within ``tolerance`` (Euclidean, so also in max-norm) of the
+    polyline is as covered by the edge checks (samples ``step`` apart along each
+    edge) as the edge's own points between samples, and is not checked again;
+    only where the timed curve leaves the polyline (a spline's corner cuts, an
+    overshoot) is it checked. Keeps the ``batch`` form of ``is_valid``.
+    """
+    path = np.atleast_2d(np.asarray(path, float))
+    batch = getattr(is_valid, "batch", None)
+    skipped = [0]
+
+    def valid(x: np.ndarray) -> bool:
+        if distance_to_polyline(np.asarray(x, float), path)[0] <= tolerance:
+            skipped[0] += 1
+            return True
+        return is_valid(x)
+
+    def valid_batch(X: np.ndarray) -> np.ndarray:
+        X = np.atleast_2d(np.asarray(X, float))
+        out = np.ones(len(X), bool)
+        off = distance_to_polyline(X, path) > tolerance
+        skipped[0] += int(np.count_nonzero(~off))
+        if off.any():
+            out[off] = batch(X[off]) if batch is not None else [is_valid(x) for x in X[off]]
+        return out
+
+    valid.batch = valid_batch  # type: ignore[attr-defined]
+    valid.skipped = skipped  # type: ignore[attr-defined]
+    return valid
 
 
 def _silence_nanobind_leak_report() -> None:

@@ -15,6 +15,7 @@ slower than stopping at each corner). Both results are
 
 from __future__ import annotations
 
+import functools
 import logging
 import time
 from collections.abc import Callable, Sequence
@@ -147,6 +148,21 @@ def _dedupe(path: np.ndarray, tol: float = 1e-9) -> np.ndarray:
     return np.array(keep)
 
 
+@functools.lru_cache(maxsize=64)
+def _velocity_constraint(vel: tuple[float, ...]):
+    """TOPP-RA's joint velocity constraint (stateless; built once per limits: its
+    constructor formats its limits into an assertion message every time)."""
+    v = np.array(vel)
+    return tconstraint.JointVelocityConstraint(np.column_stack([-v, v]))
+
+
+@functools.lru_cache(maxsize=64)
+def _acceleration_constraint(acc: tuple[float, ...]):
+    """TOPP-RA's joint acceleration constraint, built once per limits."""
+    a = np.array(acc)
+    return tconstraint.JointAccelerationConstraint(np.column_stack([-a, a]))
+
+
 def _toppra(
     waypoints: np.ndarray,
     vel: np.ndarray,
@@ -168,7 +184,7 @@ def _toppra(
     path = toppra.SplineInterpolator(s, waypoints, bc_type="clamped")
     acc = np.array(acc, float)
     if planar is None:
-        vel_constraint = tconstraint.JointVelocityConstraint(np.column_stack([-vel, vel]))
+        vel_constraint = _velocity_constraint(tuple(map(float, vel)))
     else:
         ij = list(planar)
         acc[ij] /= np.sqrt(2.0)
@@ -182,10 +198,7 @@ def _toppra(
             return np.column_stack([-lim, lim])
 
         vel_constraint = tconstraint.JointVelocityConstraintVarying(vlim)
-    constraints = [
-        vel_constraint,
-        tconstraint.JointAccelerationConstraint(np.column_stack([-acc, acc])),
-    ]
+    constraints = [vel_constraint, _acceleration_constraint(tuple(map(float, acc)))]
     gridpoints = np.linspace(0.0, 1.0, max(grid_points, len(waypoints) * 2))
     instance = talgo.TOPPRA(constraints, path, gridpoints=gridpoints)
     traj = instance.compute_trajectory(0.0, 0.0)
@@ -205,10 +218,12 @@ def _clamped_cubic(t: np.ndarray, q: np.ndarray) -> PiecewisePolynomial:
 
 
 def _magnitudes(x: np.ndarray, planar: tuple[int, int] | None) -> np.ndarray:
-    """|x| per joint; the two ``planar`` joints both get their 2-D vector norm."""
+    """|x| per joint (last axis); the two ``planar`` joints both get their 2-D vector norm."""
     out = np.abs(x)
     if planar is not None:
-        out[list(planar)] = np.hypot(x[planar[0]], x[planar[1]])
+        norm = np.hypot(x[..., planar[0]], x[..., planar[1]])
+        out[..., planar[0]] = norm
+        out[..., planar[1]] = norm
     return out
 
 
@@ -227,14 +242,11 @@ def limit_ratios(
     ts = np.unique(
         np.concatenate([np.linspace(a, b, 5) for a, b in zip(breaks[:-1], breaks[1:], strict=True)])
     )
-    v_ratio = a_ratio = 0.0
-    for t in ts:
-        v = _magnitudes(traj.EvalDerivative(t, 1).ravel(), planar)
-        v_ratio = max(v_ratio, float(np.max(v / vel)))
-    for k in range(traj.get_number_of_segments()):
-        for t in (breaks[k] + 1e-9, breaks[k + 1] - 1e-9):
-            a = _magnitudes(traj.EvalDerivative(t, 2).ravel(), planar)
-            a_ratio = max(a_ratio, float(np.max(a / acc)))
+    velocities = np.asarray(traj.derivative(1).vector_values(ts), float).T  # (n, dim)
+    v_ratio = float(np.max(_magnitudes(velocities, planar) / vel))
+    ends = np.column_stack([breaks[:-1] + 1e-9, breaks[1:] - 1e-9]).ravel()
+    accelerations = np.asarray(traj.derivative(2).vector_values(ends), float).T
+    a_ratio = float(np.max(_magnitudes(accelerations, planar) / acc))
     return v_ratio, a_ratio
 
 
@@ -304,7 +316,7 @@ def sample_trajectory(traj: PiecewisePolynomial, step_s: float) -> np.ndarray:
     """Configurations every ``step_s`` from start to end, end included: (n, dim)."""
     t0, t1 = traj.start_time(), traj.end_time()
     n = max(2, int(np.ceil((t1 - t0) / step_s)) + 1)
-    return np.array([traj.value(t).ravel() for t in np.linspace(t0, t1, n)])
+    return np.asarray(traj.vector_values(np.linspace(t0, t1, n)), float).T
 
 
 def retime_path(
@@ -387,6 +399,16 @@ def retime_path(
 
         candidates.append(("rounded", build_rounded))
     detail = ""
+    if len(path) == 2:
+        # One straight edge: the trapezoidal timing is already time-optimal along
+        # it (a spline through the same line can only match it), so TOPP-RA runs
+        # only if that timing fails the check.
+        traj = _segments(path, vel, acc, planar)
+        if checked(traj):
+            return RetimeResult(
+                traj, traj.end_time() - traj.start_time(), "segments",
+                time.perf_counter() - started,
+            )
     built = []
     for method, build in candidates:
         try:

@@ -58,7 +58,7 @@ def test_held_object_is_counted_and_filtered_against_the_hand(world):
     )
     with world.holding(oid, X_low):
         assert not world.is_free(q)
-        assert any("held_" in b for pair in world.colliding_pairs(q) for b in pair)
+        assert any(b == f"held:{oid}" for pair in world.colliding_pairs(q) for b in pair)
     assert world.is_free(q)  # detached again
 
 
