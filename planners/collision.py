@@ -107,6 +107,10 @@ class PersonShapes:
                     (body.name(), body, inspector.GetPoseInFrame(gid), inspector.GetShape(gid))
                 )
 
+    def default_positions(self) -> np.ndarray:
+        """The humanoid's default q (standing at the origin, pelvis at z = 0)."""
+        return self._plant.GetPositions(self._context, self._human).copy()
+
     def poses(self, q_person: np.ndarray) -> list[tuple[str, RigidTransform, Shape]]:
         """(link name, X_WG, shape) of every collision shape at ``q_person``."""
         self._plant.SetPositions(self._context, self._human, np.asarray(q_person, float))
