@@ -48,7 +48,7 @@ def test_the_person_is_kept_at_the_clearance(world):
     # Nothing in between (checked without the person first).
     free_world = PlanningWorld(catalog, world.kinds, CFG, with_human=False)
     assert all(free_world.is_free(M.with_base(M.stow, [x0 + 0.005 * k, y0, 0.0]))
-               for k in range(200)), "the test corridor must be empty"
+               for k in range(300)), "the test corridor must be empty"
     tight = PlanningWorld(catalog, world.kinds,
                           dataclasses.replace(CFG, person_clearance_m=CFG.padding_m))
     tight.set_person_positions(_person_at(*person))
@@ -61,7 +61,7 @@ def test_the_person_is_kept_at_the_clearance(world):
     assert any(name.startswith("person:") for pair in pairs for name in pair)
     # Moving the person away frees the same configuration.
     world.set_person_positions(_person_at(x0 + 3.5, y0 + 3.0))
-    assert d_clear < 1.0  # inside the corridor checked empty above
+    assert d_clear < 1.5  # inside the corridor checked empty above
     assert world.is_free(M.with_base(M.stow, [x0 + d_clear, y0, 0.0]))
 
 
