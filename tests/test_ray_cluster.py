@@ -1,0 +1,188 @@
+"""A sweep on a real two-node Ray cluster (the ``cluster`` extra), as on two machines.
+
+A head and one more node are started on the loopback address with ``ray start
+--head`` and ``ray start --address`` (each ``--block`` in its own session, with a
+private temp dir and auth token), torn down in a ``finally`` by their process
+groups. ``pact-drake benchmark --ray-address`` runs a small sweep there: its
+records equal those of the same sweep in spawn workers, field for field except the
+wall-clock ones, and the episodes ran on both nodes. Then a node is killed (its
+raylet and workers, SIGKILL) while an episode runs on it: Ray retries the task,
+the episode resumes its run directory, the sweep finishes, and the records still
+equal the spawn sweep's.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import os
+import secrets
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import pytest
+
+from reasoning.backends.server import free_port
+from tests.fixtures.records import read_records
+
+pytestmark = pytest.mark.slow
+ray = pytest.importorskip("ray", reason="the 'cluster' extra (ray[default]) is not installed")
+
+BIN = Path(sys.executable).parent
+SWEEP = ["--methods", "No-Ask,ASK-RL", "--settings", "same_person_same_scene", "--types", "1",
+         "--seeds", "0", "--fidelity", "none", "--days", "1", "--steps-per-day", "6",
+         "--no-report", "--no-progress"]
+RUN_NAMES = ("type1/same_person_same_scene/No-Ask/seed0",
+             "type1/same_person_same_scene/ASK-RL/seed0")
+READY = "will now block forever"
+
+
+class LocalCluster:
+    """``ray start`` head and worker nodes on 127.0.0.1 (see the module docstring)."""
+
+    def __init__(self) -> None:
+        # short: Ray's Unix socket paths live under it (108 characters at most)
+        self.tmp = Path(tempfile.mkdtemp(prefix="ray", dir="/tmp"))
+        token = self.tmp / "auth_token"
+        token.write_text(secrets.token_hex(32))
+        token.chmod(0o600)
+        self.env = {**os.environ, "RAY_AUTH_TOKEN_PATH": str(token),
+                    "RAY_USAGE_STATS_ENABLED": "0", "HF_HUB_OFFLINE": "1",
+                    "TRANSFORMERS_OFFLINE": "1"}
+        self.port = free_port()
+        self.address = f"127.0.0.1:{self.port}"
+        self.nodes: list[tuple[subprocess.Popen, Path]] = []
+
+    def _start(self, *args: str, name: str) -> subprocess.Popen:
+        log = self.tmp / f"{name}.log"
+        with open(log, "wb") as f:
+            proc = subprocess.Popen(
+                [str(BIN / "ray"), "start", *args, "--node-ip-address", "127.0.0.1",
+                 "--num-cpus", "1", "--disable-usage-stats", "--block"],
+                stdout=f, stderr=subprocess.STDOUT, env=self.env, start_new_session=True)
+        self.nodes.append((proc, log))
+        deadline = time.monotonic() + 180
+        while READY not in log.read_text(errors="replace"):
+            if proc.poll() is not None or time.monotonic() > deadline:
+                raise RuntimeError(f"ray start {name} failed:\n{log.read_text()[-3000:]}")
+            time.sleep(1)
+        return proc
+
+    def start(self) -> LocalCluster:
+        self._start("--head", "--port", str(self.port), "--temp-dir", str(self.tmp),
+                    "--include-dashboard", "false", name="head")
+        self._start("--address", self.address, name="node")
+        self.wait_for_nodes(2)
+        return self
+
+    def alive_nodes(self) -> int:
+        code = (f"import ray; ray.init(address='{self.address}', logging_level='ERROR'); "
+                "print(sum(n['Alive'] for n in ray.nodes()))")
+        out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                             env=self.env, timeout=120)
+        return int(out.stdout.strip().splitlines()[-1]) if out.returncode == 0 else -1
+
+    def wait_for_nodes(self, n: int, timeout_s: float = 120) -> None:
+        deadline = time.monotonic() + timeout_s
+        while (alive := self.alive_nodes()) != n:
+            if time.monotonic() > deadline:
+                raise RuntimeError(f"{alive} Ray nodes alive, expected {n}")
+            time.sleep(2)
+
+    def kill_node(self, index: int) -> None:
+        """SIGKILL a node's whole process group: its raylet and its workers."""
+        proc, _ = self.nodes[index]
+        with contextlib.suppress(ProcessLookupError):
+            os.killpg(proc.pid, signal.SIGKILL)
+        proc.wait(timeout=30)
+
+    def stop(self) -> None:
+        for proc, _ in reversed(self.nodes):  # ray start --block stops its children
+            with contextlib.suppress(ProcessLookupError):
+                os.killpg(proc.pid, signal.SIGTERM)
+        for proc, _ in self.nodes:
+            try:
+                proc.wait(timeout=30)
+            except subprocess.TimeoutExpired:
+                with contextlib.suppress(ProcessLookupError):
+                    os.killpg(proc.pid, signal.SIGKILL)
+                proc.wait(timeout=30)
+        for proc, _ in self.nodes:  # anything of these sessions still running
+            with contextlib.suppress(ProcessLookupError, PermissionError):
+                os.killpg(proc.pid, signal.SIGKILL)
+        shutil.rmtree(self.tmp, ignore_errors=True)
+
+
+def _benchmark(out: Path, *extra: str, env: dict | None = None) -> subprocess.Popen:
+    return subprocess.Popen([str(BIN / "pact-drake"), "benchmark", *SWEEP, "--out", str(out),
+                             *extra], stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                            text=True, env=env or {**os.environ, "HF_HUB_OFFLINE": "1"})
+
+
+def _finish(proc: subprocess.Popen, timeout_s: float = 900) -> str:
+    out, _ = proc.communicate(timeout=timeout_s)
+    assert proc.returncode == 0, out[-4000:]
+    return out
+
+
+@pytest.fixture(scope="module")
+def spawn_sweep(tmp_path_factory) -> Path:
+    out = tmp_path_factory.mktemp("spawn") / "sweep"
+    _finish(_benchmark(out, "--workers", "2"))
+    return out
+
+
+@pytest.fixture(scope="module")
+def cluster():
+    c = LocalCluster()
+    try:
+        yield c.start()
+    finally:
+        c.stop()
+
+
+def _same_records(a: Path, b: Path) -> None:
+    for name in RUN_NAMES:
+        ra, rb = read_records(a / name), read_records(b / name)
+        assert len(ra) == 6 and ra == rb, name
+
+
+def test_a_sweep_on_two_ray_nodes_matches_spawn_workers(cluster, spawn_sweep, tmp_path):
+    out = tmp_path / "ray"
+    t0 = time.perf_counter()
+    _finish(_benchmark(out, "--ray-address", cluster.address, env=cluster.env))
+    print(f"ray sweep: {time.perf_counter() - t0:.1f} s")
+    index = json.loads((out / "sweep.json").read_text())
+    assert [e["error"] for e in index] == [None, None]
+    assert len({e["node"] for e in index}) == 2  # one episode on each node
+    _same_records(out, spawn_sweep)
+
+
+def test_a_lost_node_is_retried_and_the_sweep_finishes(cluster, spawn_sweep, tmp_path):
+    out = tmp_path / "ray_lost"
+    driver = _benchmark(out, "--ray-address", cluster.address, env=cluster.env)
+    try:
+        deadline = time.monotonic() + 600
+        # both episodes under way (one per node, one CPU each) and past their first
+        # checkpoint: then the node dies
+        while not all((out / n / "checkpoint").exists() for n in RUN_NAMES):
+            assert driver.poll() is None, driver.communicate()[0][-4000:]
+            assert time.monotonic() < deadline, "the episodes never started"
+            time.sleep(0.5)
+        cluster.kill_node(1)
+        text = _finish(driver)
+    finally:
+        if driver.poll() is None:
+            driver.kill()
+    index = json.loads((out / "sweep.json").read_text())
+    assert [e["error"] for e in index] == [None, None], text[-4000:]
+    assert len({e["node"] for e in index}) == 1  # the lost episode finished on the head
+    resumed = [n for n in RUN_NAMES if "resumed at step" in (out / n / "logs" /
+                                                              "episode.log").read_text()]
+    assert len(resumed) == 1, "the lost node's episode was not resumed from its checkpoint"
+    _same_records(out, spawn_sweep)
