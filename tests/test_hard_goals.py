@@ -18,7 +18,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from pydrake.common.eigen_geometry import Quaternion
-from pydrake.math import RigidTransform
+from pydrake.math import RigidTransform, RotationMatrix
 
 from pact_drake.catalog import load_object_kinds, load_scene
 from pact_drake.scenario import load_scenario
@@ -34,7 +34,7 @@ from planners.grasp_geometry import (
     PAD_HALF_LENGTH,
     grasp_candidates,
 )
-from planners.pick_place import substitutes
+from planners.pick_place import plan_goal, substitutes
 from planners.surface import SurfaceMap
 
 DATA = Path(__file__).parent / "data" / "hard_goals.json"
@@ -126,6 +126,33 @@ def test_substitutes_share_kind_and_room():
     catalog = load_scene("apartment")
     assert substitutes(catalog, "kitchen_counter") == ["coffee_counter"]
     assert substitutes(catalog, "bed") == []
+
+
+@pytest.mark.slow
+def test_a_full_counter_sends_the_object_to_another_counter_of_the_room():
+    catalog = load_scene("apartment")
+    config = PlanningConfig(arm_time_limit_s=30, base_time_limit_s=30)
+    world = PlanningWorld(catalog, KINDS, config)
+    counter = catalog.receptacle("kitchen_counter")
+    carried = next(o.id for o in catalog.objects if o.receptacle == "dining_table")
+    fillers = [o for o in catalog.objects if o.receptacle not in ("dining_table", "coffee_counter")]
+    grid = [(u, v) for u in np.arange(-0.6, 0.61, 0.15) for v in (-0.2, -0.05, 0.1, 0.25)]
+    assert len(fillers) >= len(grid)
+    for obj, (u, v) in zip(fillers, grid, strict=False):  # a counter crowded end to end
+        z = counter.center[2] + KINDS[obj.kind].size[2] / 2
+        p = [counter.center[0] + u, counter.center[1] + v, z]
+        world.set_object_pose(obj.id, RigidTransform(RotationMatrix(), p))
+    start = world.catalog.robot_start
+    m = GraspPlanner(world, config, np.random.default_rng(0)).model
+    plan = plan_goal(world, config, m.with_base(m.stow, np.array(start)),
+                     Goal("pick_place", carried, "kitchen_counter"), SEED, "substitute")
+    assert plan.substitute_receptacle == "coffee_counter"
+    assert plan.placed_goal.receptacle == "coffee_counter"
+    assert any("instead of 'kitchen_counter'" in note for note in plan.notes), plan.notes
+    coffee = catalog.receptacle("coffee_counter")
+    p = plan.place.X_WO.translation()
+    assert abs(p[0] - coffee.center[0]) <= coffee.extent[0] / 2
+    assert abs(p[1] - coffee.center[1]) <= coffee.extent[1] / 2
 
 
 def load_cases() -> list[dict]:
