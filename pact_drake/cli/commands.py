@@ -12,9 +12,9 @@ and returns an exit code (bad input raises :class:`~pact_drake.cli.errors.UsageE
   Type 1, same-person same-scene day with the embedded learned ask policy
   ASK-RL, headless. Writes a run directory (scenario, records, metrics,
   figures, logs); ``--resume`` continues a killed run.
-* ``benchmark``: methods x settings x types x seeds (any subset) through
-  :mod:`pact_drake.run.sweep`, locally (``--workers N``) or on Ray
-  (``--ray-address``), then the report over the sweep.
+* ``benchmark`` (:mod:`pact_drake.cli.benchmark`): methods x settings x types x seeds
+  (any subset) through :mod:`pact_drake.run.sweep`, locally (``--workers N``) or on
+  Ray (``--ray-address``), then the report over the sweep.
 * ``report``: figures and tables of run or sweep directories.
 * ``view``: a run directory's steps, recordings and MCAP logs; replays them.
 """
@@ -22,18 +22,21 @@ and returns an exit code (bad input raises :class:`~pact_drake.cli.errors.UsageE
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import sys
 from pathlib import Path
 
-from pact_drake.cli.conventions import check_output_folder, clear_output_folder
+from pact_drake.cli.benchmark import add_benchmark_arguments, handle_benchmark
+from pact_drake.cli.conventions import (
+    add_common_arguments,
+    check_output_folder,
+    clear_output_folder,
+)
 from pact_drake.cli.errors import Command, UsageError
 from pact_drake.cli.view import add_view_arguments, view_command
 from pact_drake.logs.episode_logger import RECORD_MODES, LoggingConfig, logging_config
-from pact_drake.run.protocol import SETTING_NAMES, ProtocolError
+from pact_drake.run.protocol import SETTING_NAMES
 from pact_drake.run.quiet import quiet
-from pact_drake.scenario import LLM_CACHE_MODES
 
 
 def _overrides(args: argparse.Namespace) -> list[str]:
@@ -51,37 +54,13 @@ def _overrides(args: argparse.Namespace) -> list[str]:
     return out
 
 
-def _common(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--scenario", default="default",
-                   help="named scenario (models/scenarios.yaml, listed below) or a YAML file")
-    p.add_argument("--set", action="append", metavar="KEY=VALUE",
-                   help="scenario override, e.g. --set planning.arm_time_limit_s=1 (repeatable)")
-    p.add_argument("--days", type=int, help="simulated days (default: the scenario's)")
-    p.add_argument("--steps-per-day", type=int, dest="steps_per_day",
-                   help="hourly steps per day (default 12)")
-    p.add_argument("--fidelity", choices=("physics", "kinematic", "none"),
-                   help="execution fidelity (default: the scenario's, physics)")
-    p.add_argument("--no-progress", action="store_true",
-                   help="quiet: no progress bars (also the embedding model's loading bar) "
-                        "and no Drake INFO lines")
-    p.add_argument("--llm-cache", choices=LLM_CACHE_MODES, dest="llm_cache",
-                   help="LLM response cache of prompting methods: read_write (the default: "
-                        "reuse and record), replay (answers only from the cache, no server), "
-                        "off")
-    p.add_argument("--llm-cache-dir", type=Path, dest="llm_cache_dir",
-                   help="the cache's folder (default: PACT_LLM_CACHE, else llm_cache/ in the "
-                        "run folder; for benchmark in the sweep folder)")
-    p.add_argument("--overwrite", action="store_true",
-                   help="replace a non-empty --out that holds pact-drake output")
-
-
 # --------------------------------------------------------------------------
 # run
 # --------------------------------------------------------------------------
 
 
 def add_run_arguments(p: argparse.ArgumentParser) -> None:
-    _common(p)
+    add_common_arguments(p)
     p.add_argument("--method", help="method (default: the scenario's, ASK-RL); listed below")
     p.add_argument("--seed", type=int, help="random_seed")
     p.add_argument("--collaboration", type=int, help="collaboration type: 1 or 2")
@@ -229,129 +208,6 @@ def _first_llm_error(records) -> str:
 
 
 # --------------------------------------------------------------------------
-# benchmark
-# --------------------------------------------------------------------------
-
-
-def _csv(value: str | None) -> list[str] | None:
-    if value is None:
-        return None
-    return [v.strip() for v in value.split(",") if v.strip()]
-
-
-def parse_seeds(value: str) -> list[int]:
-    """'0,1,2' or '0-4' or '3'."""
-    seeds: list[int] = []
-    for part in _csv(value) or []:
-        if "-" in part:
-            lo, hi = part.split("-", 1)
-            seeds.extend(range(int(lo), int(hi) + 1))
-        else:
-            seeds.append(int(part))
-    return seeds
-
-
-def add_benchmark_arguments(p: argparse.ArgumentParser) -> None:
-    _common(p)
-    p.add_argument("--methods", default="ASK-RL,No-Ask",
-                   help="comma-separated methods (listed below) or 'all'")
-    p.add_argument("--settings", default="all",
-                   help="comma-separated settings (listed below) or 'all'")
-    p.add_argument("--types", default="1,2", help="collaboration types")
-    p.add_argument("--seeds", default="0", help="seeds: '0,1,2' or '0-4'")
-    p.add_argument("--workers", type=int, default=1, help="local worker processes (spawn)")
-    p.add_argument("--ray-address", dest="ray_address",
-                   help="run on a Ray cluster ('auto' or host:port)")
-    p.add_argument("--out", type=Path, default=Path("runs/benchmark"),
-                   help="sweep directory; a non-empty one needs --resume or --overwrite")
-    p.add_argument("--resume", action="store_true",
-                   help="continue the sweep in --out: finished episodes are kept, the others "
-                        "resume from their checkpoints")
-    p.add_argument("--no-resume", action="store_true", help=argparse.SUPPRESS)  # the default
-    p.add_argument("--dry-run", action="store_true", dest="dry_run",
-                   help="print the episodes and steps the sweep would run, write nothing")
-    p.add_argument("--no-report", action="store_true", help="skip the report")
-    p.add_argument("--log", choices=("none", "mcap"), default="none",
-                   help="'mcap': write episode.mcap into every run directory, for 'view' "
-                        "(default none)")
-    p.add_argument("--list", action="store_true", help="list methods and settings, then exit")
-
-
-def _sweep_overrides(args: argparse.Namespace) -> list[str]:
-    """``--set`` and the LLM cache flags, as every episode's scenario overrides."""
-    out = list(args.set or [])
-    if args.llm_cache is not None:
-        out.append(f"episode.llm_cache={args.llm_cache}")
-    if args.llm_cache_dir is not None:
-        out.append(f"episode.llm_cache_dir={args.llm_cache_dir.resolve()}")
-    return out
-
-
-def handle_benchmark(args: argparse.Namespace) -> int:
-    """Run the protocol (methods x settings x types x seeds) in parallel, then report."""
-    from pact_drake.run.llm import check_replay
-    from pact_drake.run.protocol import plan_protocol, protocol_steps, valid_methods
-    from pact_drake.run.report import make_report
-    from pact_drake.run.sweep import describe_sweep, run_specs
-
-    if args.no_progress:
-        quiet()
-    if args.list:
-        print("methods:  " + ", ".join(valid_methods()))
-        print("settings: " + ", ".join(SETTING_NAMES))
-        print("types:    1 (pick_place), 2 (free_form)")
-        return 0
-    methods = valid_methods() if args.methods == "all" else _csv(args.methods)
-    settings = list(SETTING_NAMES) if args.settings == "all" else _csv(args.settings)
-    if args.no_resume and args.resume:
-        raise UsageError("--no-resume and --resume contradict each other")
-    check_output_folder(Path(args.out), resume=args.resume, overwrite=args.overwrite,
-                        what="sweep")
-    try:
-        specs = plan_protocol(
-            methods, settings, _csv(args.types), parse_seeds(args.seeds),
-            scenario=args.scenario, days=args.days, steps_per_day=args.steps_per_day,
-            fidelity=args.fidelity, overrides=_sweep_overrides(args),
-        )
-        from pact_drake.run.validate import validate_run
-
-        if getattr(args, "allow_scene_violations", False):
-            from pact_drake.run.validate import allow_scene_violations
-
-            allow_scene_violations()
-        scenarios = [validate_run(spec.load()) for spec in specs]  # before any folder exists
-        for scenario in scenarios:
-            check_replay(scenario, Path(args.out))
-    except (ProtocolError, ValueError) as exc:
-        print(f"error: {exc}", file=sys.stderr)
-        return 2
-    if args.dry_run:
-        print("\n".join(describe_sweep(specs, scenarios, args.out)))
-        return 0
-    if args.overwrite:
-        clear_output_folder(Path(args.out))
-    if "PACT_LLM_CACHE" not in os.environ and args.llm_cache_dir is None:
-        os.environ["PACT_LLM_CACHE"] = str((Path(args.out) / "llm_cache").resolve())
-    print(f"{len(specs)} episodes, {protocol_steps(specs)} steps -> {args.out}")
-    # The folder was empty, --overwrite cleared it or --resume asked to continue it:
-    # each episode resumes what it finds (a crashed worker's retry continues its run).
-    outcomes = run_specs(specs, args.out, workers=args.workers, ray_address=args.ray_address,
-                         resume=True, progress=not args.no_progress,
-                         log=args.log)
-    failed = [o for o in outcomes if o.error]
-    index = [{"run_dir": o.run_dir, "wall_time_s": o.wall_time_s, "steps": o.steps,
-              "error": o.error, **({"node": o.node} if o.node else {}), **o.spec.to_dict()}
-             for o in outcomes]
-    (Path(args.out) / "sweep.json").write_text(json.dumps(index, indent=1))
-    for o in failed:
-        print(f"FAILED {o.run_dir}: {o.error.splitlines()[0]}", file=sys.stderr)
-    if not args.no_report and len(failed) < len(outcomes):
-        files = make_report(args.out, Path(args.out) / "report")
-        print(f"report: {len(files)} files in {Path(args.out) / 'report'}")
-    return 1 if failed else 0
-
-
-# --------------------------------------------------------------------------
 # report
 # --------------------------------------------------------------------------
 
@@ -480,7 +336,6 @@ def add_show_arguments(p: argparse.ArgumentParser) -> None:
 
 def _check_output_file(out: Path) -> None:
     """UsageError unless ``out`` can be written as a file (checked before any work)."""
-    import os
 
     if out.exists() and out.is_dir():
         raise UsageError(f"--out {out} is a folder; give a file name such as scene.html")

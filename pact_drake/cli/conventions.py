@@ -22,6 +22,7 @@ from collections.abc import Callable
 from pathlib import Path
 
 from pact_drake.cli.errors import UsageError
+from pact_drake.scenario import LLM_CACHE_MODES
 
 EXAMPLES: dict[str, str] = {
     "run": """examples:
@@ -97,6 +98,33 @@ def add_lazy_help(parser: argparse.ArgumentParser, command: str) -> None:
             return f"{choices_text()}\n\n{EXAMPLES[command]}"
     parser.add_argument("-h", "--help", action=_LazyHelp, epilog=epilog,
                         help="show this help message and exit")
+
+
+def add_common_arguments(p: argparse.ArgumentParser) -> None:
+    """The options ``run`` and ``benchmark`` share: scenario, overrides, length, fidelity,
+    quiet mode, the LLM cache and ``--overwrite``."""
+    p.add_argument("--scenario", default="default",
+                   help="named scenario (models/scenarios.yaml, listed below) or a YAML file")
+    p.add_argument("--set", action="append", metavar="KEY=VALUE",
+                   help="scenario override, e.g. --set planning.arm_time_limit_s=1 (repeatable)")
+    p.add_argument("--days", type=int, help="simulated days (default: the scenario's)")
+    p.add_argument("--steps-per-day", type=int, dest="steps_per_day",
+                   help="hourly steps per day (default 12)")
+    p.add_argument("--fidelity", choices=("physics", "kinematic", "none"),
+                   help="execution fidelity (default: the scenario's, physics)")
+    p.add_argument("--no-progress", action="store_true",
+                   help="quiet: no progress bars (also the embedding model's loading bar) "
+                        "and no Drake INFO lines")
+    p.add_argument("--llm-cache", choices=LLM_CACHE_MODES, dest="llm_cache",
+                   help="LLM response cache of prompting methods: read_write (the default: "
+                        "reuse and record), replay (answers only from the cache, no server), "
+                        "off")
+    p.add_argument("--llm-cache-dir", type=Path, dest="llm_cache_dir",
+                   help="the cache's folder (default: PACT_LLM_CACHE, else llm_cache/ in the "
+                        "run folder; for benchmark in the sweep folder)")
+    p.add_argument("--overwrite", action="store_true",
+                   help="replace a non-empty --out that holds pact-drake output")
+
 
 
 # --------------------------------------------------------------------------

@@ -111,5 +111,10 @@ def check_replay(scenario, run_dir: str | Path) -> None:
         return
     from reasoning.backends import CachedBackend
 
-    CachedBackend(None, cache_dir(scenario, run_dir), "replay_only",
-                  model_id=os.environ.get("PACT_LLM_MODEL") or None)
+    directory = cache_dir(scenario, run_dir)
+    try:
+        CachedBackend(None, directory, "replay_only",
+                      model_id=os.environ.get("PACT_LLM_MODEL") or None)
+    except ValueError as exc:
+        raise ValueError(f"{exc} (a replay reads a recording's cache: point --llm-cache-dir "
+                         "or PACT_LLM_CACHE at it)") from None
