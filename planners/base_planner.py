@@ -186,6 +186,7 @@ class BasePlanner:
             goals=[goal],
             planner=self.config.base_planner,
             time_limit_s=self.config.base_time_limit_s,
+            check_budget=self.config.base_check_budget,
             edge_step=edge_step,
             seed=problem_seed(self.seed, name),
             name=name,
