@@ -127,11 +127,18 @@ def _object_group(object_id: str) -> str:
 class PlanningWorld:
     """A planning plant mirroring the station, with a collision checker.
 
+    ``num_checks`` / ``check_time_s`` count this world's configuration checks;
+    the class attributes ``all_checks`` / ``all_check_time_s`` count every
+    world's in the process (benchmarks/profile.py reads them).
+
     Args:
         catalog, kinds: the scene and the object catalog.
         config: planning settings (padding, person clearance, edge step).
         with_human: put the person's shapes in the world (``set_person_positions``).
     """
+
+    all_checks = 0
+    all_check_time_s = 0.0
 
     def __init__(
         self,
@@ -317,9 +324,14 @@ class PlanningWorld:
         """True if the Fetch at ``q_fetch`` (holding what it holds) touches nothing."""
         started = time.perf_counter()
         ok = bool(self.checker.CheckConfigCollisionFree(self.full_q(q_fetch)))
-        self.check_time_s += time.perf_counter() - started
-        self.num_checks += 1
+        self._count(1, time.perf_counter() - started)
         return ok
+
+    def _count(self, n: int, seconds: float) -> None:
+        self.num_checks += n
+        self.check_time_s += seconds
+        PlanningWorld.all_checks += n
+        PlanningWorld.all_check_time_s += seconds
 
     def are_free(self, Q_fetch: np.ndarray) -> np.ndarray:
         """``is_free`` for each row of ``Q_fetch``, in one call into Drake.
@@ -335,8 +347,7 @@ class PlanningWorld:
         full = np.tile(self.q_full, (len(Q_fetch), 1))
         full[:, self.fetch_slice] = Q_fetch
         ok = self.checker.CheckConfigsCollisionFree(list(full), parallelize=self._parallelism)
-        self.check_time_s += time.perf_counter() - started
-        self.num_checks += len(Q_fetch)
+        self._count(len(Q_fetch), time.perf_counter() - started)
         return np.asarray(ok, bool)
 
     def validity(self, posture: np.ndarray, indices: np.ndarray) -> Callable[[np.ndarray], bool]:
