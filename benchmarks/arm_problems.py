@@ -13,7 +13,8 @@ Prints the median / p95 of ``ArmPlanner.plan`` (OMPL, shortcutting, TOPP-RA
 and the dense check of the timed trajectory), the part without retiming, the
 share of problems whose straight edge was free (no OMPL call), and the cost
 of one collision check (``PlanningWorld.is_free``, one configuration at a
-time) on configurations sampled around the problems.
+time) on configurations sampled around the problems: wall time and the
+process's CPU time (on a loaded machine wall time includes waiting for a core).
 """
 
 from __future__ import annotations
@@ -84,21 +85,24 @@ def load_problems(n: int, regenerate: bool) -> dict[str, np.ndarray]:
     return {k: v[:n] for k, v in problems.items()}
 
 
-def check_cost(world: PlanningWorld, problems: dict[str, np.ndarray], samples: int) -> float:
-    """Median seconds of one ``is_free`` on configurations around the problems."""
+def check_cost(
+    world: PlanningWorld, problems: dict[str, np.ndarray], samples: int
+) -> tuple[float, float]:
+    """Median wall and CPU seconds of one ``is_free`` on configurations around the problems."""
     rng = np.random.default_rng(1)
     m = load_fetch_spec()
     idx = m.arm_torso
-    times = []
+    times, cpu = [], []
     for k in range(samples):
         row = k % len(problems["q_start"])
         a, b = problems["q_start"][row], problems["q_goal"][row]
         q = a + rng.uniform() * (b - a)
         q[idx] += rng.normal(0.0, 0.3, len(idx))
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         world.is_free(q)
         times.append(time.perf_counter() - t0)
-    return float(np.median(times))
+        cpu.append(time.process_time() - c0)
+    return float(np.median(times)), float(np.median(cpu))
 
 
 def main() -> None:
@@ -111,13 +115,14 @@ def main() -> None:
     args = parser.parse_args()
     problems = load_problems(args.problems, args.regenerate)
     world, config = planning_world()
-    total, core, straight = [], [], 0
+    total, core, cpu, straight = [], [], [], 0
     bar = tqdm(total=args.problems * args.repeat, desc="arm plans")
     failures = 0
     for r in range(args.repeat):
         planner = ArmPlanner(world, config, seed=r)
         rows = zip(problems["name"], problems["q_start"], problems["q_goal"], strict=True)
         for name, a, b in rows:
+            c0 = time.process_time()
             try:
                 plan = planner.plan(a, [b], f"bench/{name}")
             except Exception as exc:  # noqa: BLE001 - counted and reported
@@ -125,21 +130,26 @@ def main() -> None:
                 tqdm.write(f"{name}: {type(exc).__name__}: {exc}")
                 bar.update(1)
                 continue
+            cpu.append(time.process_time() - c0)
             total.append(plan.plan_time_s)
             core.append(plan.plan_time_s - plan.timed.compute_time_s)
             straight += int(len(plan.path) <= 2)
             bar.update(1)
     bar.close()
-    check_s = check_cost(world, problems, args.check_samples)
+    check_s, check_cpu_s = check_cost(world, problems, args.check_samples)
     n = len(total)
     print(f"\n{args.problems} apartment arm problems x {args.repeat} seeds: "
           f"{n} planned, {failures} failed")
     print(f"{'measure':52s}{'median':>10s}{'p95':>10s}")
     for label, vals in (("arm plan, retime and dense check (ms)", total),
-                        ("arm plan without retiming (ms)", core)):
+                        ("arm plan without retiming (ms)", core),
+                        ("arm plan, CPU time of the process (ms)", cpu)):
         print(f"{label:52s}{1e3 * np.median(vals):10.1f}{1e3 * np.percentile(vals, 95):10.1f}")
     print(f"{'straight edge free (no OMPL search)':52s}{100 * straight / max(n, 1):9.0f}%")
-    print(f"{'one collision check, is_free (us)':52s}{1e6 * check_s:10.1f}")
+    print(f"{'one collision check, is_free (us, wall median)':52s}{1e6 * check_s:10.1f}")
+    print(f"{'one collision check, is_free (us, CPU time median)':52s}{1e6 * check_cpu_s:10.1f}")
+    print("(the CPU-time rows are what a shared, loaded machine cannot inflate: wall time"
+          " waits for a core, CPU time does not)")
 
 
 if __name__ == "__main__":
