@@ -56,7 +56,15 @@ def test_stable_baselines3_ppo_learns_the_registered_env():
     sb3 = pytest.importorskip("stable_baselines3", reason="the 'rl' extra (stable-baselines3)")
     import torch
 
-    torch.set_num_threads(1)
+    threads = torch.get_num_threads()
+    torch.set_num_threads(1)  # restored below: later tests see the process as it was
+    try:
+        _train_and_check(sb3)
+    finally:
+        torch.set_num_threads(threads)
+
+
+def _train_and_check(sb3) -> None:
     env = gym.make(ENV_ID, seed=0, n=600, c_ask=0.3)
     # a contextual bandit in episodes: no credit to assign across decisions (gamma 0)
     model = sb3.PPO("MlpPolicy", env, seed=0, n_steps=240, batch_size=60, gamma=0.0,
