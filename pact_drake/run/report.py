@@ -2,22 +2,24 @@
 
 ``make_report(paths, out_dir)`` reads every run directory at or below
 ``paths`` (one episode each: its ``meta.json`` names method, setting, type
-and seed; its ``records.jsonl`` holds the StepRecords) and writes:
+and seed; its ``records.jsonl`` holds the StepRecords) and writes the figures of
+:mod:`pact_drake.run.report_figures` (conventions there: one colour per method,
+ASK methods solid and baselines dashed, means over seeds with 95% intervals
+clipped to the metric's range, exact bootstrap below 5 seeds, fixed y-limits,
+integer day ticks):
 
-* ``intent_f1_by_day.png``, ``task_f1_by_day.png``,
-  ``intent_accuracy_by_day.png``, ``task_accuracy_by_day.png``: rows =
-  collaboration types, columns = settings; one curve per method (mean over
-  seeds), ASK policies solid, non-clarification variants dashed;
-* ``accuracy_vs_ask_rate.png`` (all runs) and
-  ``accuracy_vs_ask_rate_by_setting.png``: task accuracy vs ASK rate, 95% CI
-  bars over seeds;
-* ``daily_utility.png`` (mean over types and settings per day) and
-  ``utility_by_setting.png``: Clarification Utility per day;
-* per type ``c`` and setting ``s`` present: ``ask_usage_c{c}_s{s}.png``
-  (13-step moving averages of intent, task and overall ASK decisions),
-  ``ask_policy_quality_c{c}_s{s}.png`` (cumulative intent and task ASK
-  rates) and ``ask_impact_c{c}_s{s}.png`` (per-day semantic-similarity,
-  intent-F1, task-F1 and utility gains after asking);
+* ``intent_f1_by_day.png``, ``task_f1_by_day.png``, ``task_accuracy_by_day.png``,
+  ``utility_by_day.png``: rows = collaboration types, columns = settings; one curve
+  per method per day (intent accuracy, equal to intent F1 when one intent is kept
+  per step, is in the tables only);
+* ``accuracy_vs_ask_rate.png``: task accuracy vs ASK rate per method over all runs;
+  with more than one (type, setting) cell also ``accuracy_vs_ask_rate_by_setting.png``
+  and ``daily_utility.png`` (U per day over every cell);
+* per type ``c`` and setting ``s`` present: ``ask_usage_c{c}_s{s}.png`` (13-step
+  moving averages of intent, task and any ASK over steps),
+  ``ask_policy_quality_c{c}_s{s}.png`` (per day: precision and recall of the intent
+  and task questions against the judge's ask labels) and ``ask_impact_c{c}_s{s}.png``
+  (per-day semantic-similarity, intent-F1, task-F1 and utility gains after asking);
 * ``summary.md`` and ``summary.csv``: headline metrics per method, type and
   setting (and over all), means with 95% t-intervals over seeds: the paper's
   metrics (intent/task F1 and accuracy, per-stage ASK rates, U = sum A_t /
@@ -32,19 +34,17 @@ and seed; its ``records.jsonl`` holds the StepRecords) and writes:
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
 from pact_drake.run import metrics
-from pact_drake.run.protocol import SETTING_NAMES, SETTINGS, method_kind
+from pact_drake.run.protocol import SETTING_NAMES, method_kind
+from pact_drake.run.report_figures import GAIN_KEYS, build_figures, clarifies, plt
 from pact_drake.run.run_dir import RunDir, find_run_dirs, write_csv
 from pact_drake.world import StepRecord
-
-GAIN_KEYS = ("semantic_similarity_gain", "intent_f1_gain", "task_f1_gain", "utility_gain")
-GAIN_TITLES = ("Semantic similarity gain", "Intent F1 gain", "Task F1 gain", "Utility gain")
 
 
 @dataclass
@@ -137,187 +137,6 @@ def compute(data: RunData, costs: metrics.CostWeights = metrics.UNIT_COSTS) -> R
         {**data.key, "day": d, **metrics.post_ask_gains(by_day[d])} for d in sorted(by_day)
     ]
     return data
-
-
-# --------------------------------------------------------------------------
-# Plot helpers
-# --------------------------------------------------------------------------
-
-
-def _plt():
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
-
-
-def _style(methods: Sequence[str]) -> dict[str, dict]:
-    plt = _plt()
-    cmap = plt.get_cmap("tab20")
-    out = {}
-    for i, m in enumerate(methods):
-        ask = method_kind(m) == "ask"
-        out[m] = {"color": cmap(i % 20), "linestyle": "-" if ask else "--",
-                  "marker": "o" if ask else "s"}
-    return out
-
-
-def _mean_by(rows: Iterable[dict], key: str, value: str) -> tuple[list, list, list, list]:
-    """x, mean, lo, hi of ``value`` grouped by ``key`` over rows (over seeds)."""
-    groups: dict = {}
-    for r in rows:
-        groups.setdefault(r[key], []).append(r.get(value, float("nan")))
-    xs = sorted(groups)
-    stats = [metrics.mean_ci(groups[x]) for x in xs]
-    return xs, [s[0] for s in stats], [s[1] for s in stats], [s[2] for s in stats]
-
-
-def _grid(types: Sequence[int], settings: Sequence[str], *, width=4.0, height=3.0):
-    plt = _plt()
-    fig, axes = plt.subplots(len(types), len(settings), squeeze=False,
-                             figsize=(width * len(settings), height * len(types)))
-    for i, t in enumerate(types):
-        for j, s in enumerate(settings):
-            ax = axes[i][j]
-            ax.set_title(f"Type {t} - {SETTINGS[s].label}", fontsize=9)
-            ax.grid(alpha=0.3)
-    return fig, axes
-
-
-def _save(fig, path: Path, files: list[Path]) -> None:
-    from matplotlib.ticker import MaxNLocator
-
-    for ax in fig.axes:
-        ax.xaxis.set_major_locator(MaxNLocator(integer=True))
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    _plt().close(fig)
-    files.append(path)
-
-
-def _legend(fig, axes) -> None:
-    handles, labels = {}, {}
-    for ax in np.ravel(axes):
-        for h, lab in zip(*ax.get_legend_handles_labels(), strict=True):
-            handles.setdefault(lab, h)
-            labels[lab] = lab
-    if handles:
-        fig.legend(list(handles.values()), list(handles), loc="lower center",
-                   ncol=min(6, len(handles)), fontsize=8, bbox_to_anchor=(0.5, -0.02))
-        fig.subplots_adjust(bottom=0.18)
-
-
-# --------------------------------------------------------------------------
-# Figures
-# --------------------------------------------------------------------------
-
-
-def _by_day_figure(runs, value, ylabel, path, files, types, settings, methods, style):
-    fig, axes = _grid(types, settings)
-    for i, t in enumerate(types):
-        for j, s in enumerate(settings):
-            ax = axes[i][j]
-            for m in methods:
-                rows = [d for r in runs if (r.collaboration, r.setting, r.method) == (t, s, m)
-                        for d in r.days]
-                if not rows:
-                    continue
-                xs, mean, lo, hi = _mean_by(rows, "day", value)
-                x1 = [x + 1 for x in xs]
-                ax.plot(x1, mean, label=m, **style[m])
-                ax.fill_between(x1, lo, hi, color=style[m]["color"], alpha=0.12)
-            ax.set_xlabel("day")
-            ax.set_ylabel(ylabel)
-            ax.set_ylim(-0.02, 1.02)
-    _legend(fig, axes)
-    _save(fig, path, files)
-
-
-def _scatter(ax, runs, methods, style):
-    for m in methods:
-        rs = [r.summary for r in runs if r.method == m]
-        if not rs:
-            continue
-        ax_m, ax_lo, ax_hi, _ = metrics.mean_ci([r["ask_step_rate"] * 100 for r in rs])
-        ac_m, ac_lo, ac_hi, _ = metrics.mean_ci([r["task_accuracy"] for r in rs])
-        ax.errorbar([ax_m], [ac_m], xerr=[[ax_m - ax_lo], [ax_hi - ax_m]],
-                    yerr=[[ac_m - ac_lo], [ac_hi - ac_m]], fmt=style[m]["marker"],
-                    color=style[m]["color"], label=m, capsize=3)
-    ax.set_xlabel("ASK rate (% of steps with a question)")
-    ax.set_ylabel("task accuracy")
-    ax.grid(alpha=0.3)
-
-
-def _utility_lines(ax, runs, methods, style):
-    for m in methods:
-        rows = [d for r in runs if r.method == m for d in r.days]
-        if not rows:
-            continue
-        xs, mean, lo, hi = _mean_by(rows, "day", "utility")
-        x1 = [x + 1 for x in xs]
-        ax.plot(x1, mean, label=m, **style[m])
-        ax.fill_between(x1, lo, hi, color=style[m]["color"], alpha=0.12)
-    ax.set_xlabel("day")
-    ax.set_ylabel("Clarification Utility U")
-    ax.grid(alpha=0.3)
-
-
-def _series_mean(runs: Sequence[RunData], key: str) -> np.ndarray:
-    """Mean over runs (seeds) of a per-step series, truncated to the shortest."""
-    arrays = [np.asarray(r.series[key]) for r in runs if len(r.series.get(key, ())) > 0]
-    if not arrays:
-        return np.zeros(0)
-    n = min(a.size for a in arrays)
-    return np.mean([a[:n] for a in arrays], axis=0)
-
-
-def _per_setting_figures(runs, t, s, k, methods, style, out, files):
-    plt = _plt()
-    sel = [r for r in runs if (r.collaboration, r.setting) == (t, s)]
-    present = [m for m in methods if any(r.method == m for r in sel)]
-
-    def step_series(panels, width: float, suptitle: str, path: Path) -> None:
-        """One panel per (series key, title): each method's mean series over steps."""
-        fig, axes = plt.subplots(1, len(panels), figsize=(width, 3.3), squeeze=False)
-        for ax, (key, title) in zip(axes[0], panels, strict=True):
-            for m in present:
-                y = _series_mean([r for r in sel if r.method == m], key)
-                ax.plot(np.arange(1, y.size + 1), y, label=m, **{**style[m], "marker": None})
-            ax.set_title(title, fontsize=9)
-            ax.set_xlabel("interaction step")
-            ax.set_ylim(-0.02, 1.02)
-            ax.grid(alpha=0.3)
-        fig.suptitle(suptitle, fontsize=10)
-        _legend(fig, axes)
-        _save(fig, path, files)
-
-    step_series((("ma_intent", "Intent ASK (13-step MA)"), ("ma_task", "Task ASK (13-step MA)"),
-                 ("ma_overall", "Overall ASK (13-step MA)")), 13,
-                f"ASK usage, type {t}, setting {k}: {SETTINGS[s].label}",
-                out / f"ask_usage_c{t}_s{k}.png")
-    step_series((("cum_intent", "Cumulative intent ASK rate"),
-                 ("cum_task", "Cumulative task ASK rate")), 9,
-                f"ASK policy quality, type {t}, setting {k}",
-                out / f"ask_policy_quality_c{t}_s{k}.png")
-
-    fig, axes = plt.subplots(1, 4, figsize=(16, 3.3), squeeze=False)
-    for ax, key, title in zip(axes[0], GAIN_KEYS, GAIN_TITLES, strict=True):
-        for m in present:
-            rows = [g for r in sel if r.method == m for g in r.gains_by_day]
-            if not rows:
-                continue
-            xs, mean, _, _ = _mean_by(rows, "day", key)
-            ax.plot([x + 1 for x in xs], mean, label=m, **style[m])
-        ax.axhline(0.0, color="k", lw=0.6)
-        ax.set_title(title, fontsize=9)
-        ax.set_xlabel("day")
-        ax.grid(alpha=0.3)
-    fig.suptitle(f"ASK impact, type {t}, setting {k} (NaN days: no question asked)",
-                 fontsize=10)
-    _legend(fig, axes)
-    _save(fig, out / f"ask_impact_c{t}_s{k}.png", files)
 
 
 # --------------------------------------------------------------------------
@@ -437,6 +256,19 @@ def summary_tables(runs: Sequence[RunData], out: Path, files: list[Path]) -> lis
 # --------------------------------------------------------------------------
 
 
+def figures_for(runs: Sequence[RunData]) -> dict:
+    """Every figure of ``runs`` by file name (matplotlib Figures; the caller closes
+    them): the asking methods first, then the non-asking ones, each alphabetically."""
+    methods = sorted({r.method for r in runs}, key=lambda m: (not clarifies(m), m))
+    types = sorted({r.collaboration for r in runs})
+    settings = [s for s in SETTING_NAMES if any(r.setting == s for r in runs)]
+    unknown = sorted({r.setting for r in runs} - set(SETTING_NAMES))
+    if unknown:
+        raise ValueError(f"runs name unknown settings {unknown}; valid: {SETTING_NAMES}")
+    return build_figures(runs, methods, types, settings, SETTING_NAMES,
+                         metrics.MOVING_AVERAGE_WINDOW)
+
+
 def make_report(
     paths: str | Path | Sequence[str | Path],
     out_dir: str | Path | None = None,
@@ -477,56 +309,10 @@ def make_report(
                             f"{out / 'excluded_runs.txt'})" if excluded else ""))
     files: list[Path] = [out / "excluded_runs.txt"] if excluded else []
 
-    methods = sorted({r.method for r in runs}, key=lambda m: (method_kind(m) != "ask", m))
-    style = _style(methods)
-    types = sorted({r.collaboration for r in runs})
-    settings = [s for s in SETTING_NAMES if any(r.setting == s for r in runs)]
-    unknown = sorted({r.setting for r in runs} - set(SETTING_NAMES))
-    if unknown:
-        raise ValueError(f"runs name unknown settings {unknown}; valid: {SETTING_NAMES}")
-
-    for value, label, name in (
-        ("intent_f1", "intent F1", "intent_f1_by_day.png"),
-        ("task_f1", "task F1", "task_f1_by_day.png"),
-        ("intent_accuracy", "intent accuracy", "intent_accuracy_by_day.png"),
-        ("task_accuracy", "task accuracy", "task_accuracy_by_day.png"),
-    ):
-        _by_day_figure(runs, value, label, out / name, files, types, settings, methods, style)
-
-    plt = _plt()
-    fig, axes = plt.subplots(1, 2, figsize=(11, 4), squeeze=False)
-    _scatter(axes[0][0], runs, methods, style)
-    axes[0][0].set_title("Task accuracy vs ASK rate", fontsize=10)
-    _utility_lines(axes[0][1], runs, methods, style)
-    axes[0][1].set_title("Daily Clarification Utility", fontsize=10)
-    _legend(fig, axes)
-    _save(fig, out / "accuracy_vs_ask_rate.png", files)
-
-    fig, ax = plt.subplots(figsize=(6, 4))
-    _utility_lines(ax, runs, methods, style)
-    ax.legend(fontsize=7)
-    _save(fig, out / "daily_utility.png", files)
-
-    fig, axes = _grid(types, settings)
-    for i, t in enumerate(types):
-        for j, s in enumerate(settings):
-            _scatter(axes[i][j], [r for r in runs if (r.collaboration, r.setting) == (t, s)],
-                     methods, style)
-    _legend(fig, axes)
-    _save(fig, out / "accuracy_vs_ask_rate_by_setting.png", files)
-
-    fig, axes = _grid(types, settings)
-    for i, t in enumerate(types):
-        for j, s in enumerate(settings):
-            _utility_lines(axes[i][j], [r for r in runs if (r.collaboration, r.setting) == (t, s)],
-                           [m for m in methods if method_kind(m) == "ask"] or methods, style)
-    _legend(fig, axes)
-    _save(fig, out / "utility_by_setting.png", files)
-
-    for t in types:
-        for k, s in enumerate(SETTING_NAMES, start=1):
-            if s in settings and any((r.collaboration, r.setting) == (t, s) for r in runs):
-                _per_setting_figures(runs, t, s, k, methods, style, out, files)
+    for name, fig in figures_for(runs).items():
+        fig.savefig(out / name, dpi=110)
+        plt().close(fig)
+        files.append(out / name)
 
     summary_tables(runs, out, files)
     return files
