@@ -66,6 +66,9 @@ class AskPolicy(ABC):
     """Base class. Learned policies override the learning hooks."""
 
     name: str = "base"
+    # Whether the robot asks, budget permitting, when its feasibility check finds an
+    # inferred goal it cannot do (``AskContext.infeasible``) and the policy would not.
+    heeds_feasibility: bool = True
 
     @abstractmethod
     def decide(self, ctx: AskContext) -> AskDecision:

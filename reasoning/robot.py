@@ -321,7 +321,8 @@ class Robot:
         """Ask-or-act at one stage: pi_ask, the hard budget, the question, Infer_m.
 
         ``problems`` (infeasible goals of the kept candidates) make the robot ask
-        whatever the policy says, budget permitting, about those goals."""
+        about those goals, budget permitting, whatever a policy that heeds them
+        (``AskPolicy.heeds_feasibility``; No-Ask does not) says."""
         ctx = AskContext(stage=stage, state=state, candidates=scored, budget_left=budget.left,
                          budget_total=budget.per_day, final_intents=final_intents,
                          infeasible=tuple(p.text for p in problems))
@@ -329,7 +330,7 @@ class Robot:
         if decision.probability is not None and not math.isfinite(decision.probability):
             raise ValueError(f"{stage} ask policy {policy.name!r} returned probability "
                              f"{decision.probability}")
-        forced = bool(problems) and not decision.ask
+        forced = bool(problems) and not decision.ask and policy.heeds_feasibility
         asked = (bool(decision.ask) or forced) and budget.try_spend()
         question = answer = None
         if asked:

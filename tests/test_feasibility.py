@@ -135,7 +135,7 @@ def _act(robot, check, budget=3):
     return step, asked
 
 
-def test_an_infeasible_inferred_goal_makes_a_never_asking_robot_ask():
+def test_an_infeasible_inferred_goal_makes_the_robot_ask_where_its_policy_would_not():
     from pact_drake.world import Stage
     from tests.fixtures.robot_inputs import ScriptedPolicy
 
@@ -163,6 +163,13 @@ def test_an_infeasible_inferred_goal_makes_a_never_asking_robot_ask():
     assert policy.contexts[-1].infeasible == task.infeasible  # the policy saw it
     # With no budget left the robot acts on what it has (the budget is hard).
     step, asked = _act(_robot(ScriptedPolicy(ask=False)), _check(lifted), budget=0)
+    assert step.task_stage.infeasible and not step.task_stage.asked and not asked
+    # No-Ask never asks, not even about an infeasible goal (it still records it).
+    from reasoning.policies.no_ask import NoAskPolicy
+
+    robot = _robot(ScriptedPolicy(ask=False))
+    robot.task_policy = NoAskPolicy(Stage.TASK)
+    step, asked = _act(robot, _check(lifted))
     assert step.task_stage.infeasible and not step.task_stage.asked and not asked
 
 

@@ -10,6 +10,7 @@ from reasoning.policies._common import check_stage
 
 class NoAskPolicy(AskPolicy):
     name = "no_ask"
+    heeds_feasibility = False  # never asks, not even about a goal it cannot do
 
     def __init__(self, stage: str, seed: int = 0, config: Any = None) -> None:
         self.stage = check_stage(stage)
