@@ -115,8 +115,10 @@ class EpisodeConfig:
         person: profile id of the simulated person (``person_01``) or a profile YAML file.
         method: a method of ``pact-drake benchmark --list`` (ASK-RL, No-Ask, ASK-L2D,
             ASK-ZeroShot, ...).
-        fidelity: ``physics`` (simulate execution), ``kinematic`` (the same plans, no
-            contact) or ``none`` (nothing executed, no Drake).
+        fidelity: ``physics`` (simulate execution), ``hybrid`` (physics, but base
+            drives with an empty, still arm stepped kinematically; opt-in, faster),
+            ``kinematic`` (the same plans, no contact) or ``none`` (nothing
+            executed, no Drake).
         ask_budget: questions allowed per day.
         c_ask: cost of asking one question.
         c_err: cost of an error.
@@ -432,7 +434,7 @@ def scenario_to_dict(scenario: Scenario) -> dict[str, Any]:
 # Range validation
 # --------------------------------------------------------------------------
 
-FIDELITIES: tuple[str, ...] = ("physics", "kinematic", "none")
+FIDELITIES: tuple[str, ...] = ("physics", "hybrid", "kinematic", "none")
 CONTACT_MODELS: tuple[str, ...] = ("point", "hydroelastic", "hydroelastic_with_fallback")
 CONTACT_APPROXIMATIONS: tuple[str, ...] = ("sap", "tamsi", "similar", "lagged")
 FEEDBACK_TIMINGS: tuple[str, ...] = ("end_of_day", "each_step")  # reasoning.robot's

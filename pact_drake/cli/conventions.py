@@ -62,7 +62,7 @@ def choices_text() -> str:
 
     rows = (("methods", valid_methods()), ("scenes", list_scenes()), ("people", list_people()),
             ("settings", SETTING_NAMES), ("scenarios", list_scenarios()),
-            ("fidelities", ("physics", "kinematic", "none")),
+            ("fidelities", ("physics", "hybrid", "kinematic", "none")),
             ("types", ("1 (pick_place)", "2 (free_form)")))
     import textwrap
 
@@ -110,8 +110,9 @@ def add_common_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--days", type=int, help="simulated days (default: the scenario's)")
     p.add_argument("--steps-per-day", type=int, dest="steps_per_day",
                    help="hourly steps per day (default 12)")
-    p.add_argument("--fidelity", choices=("physics", "kinematic", "none"),
-                   help="execution fidelity (default: the scenario's, physics)")
+    p.add_argument("--fidelity", choices=("physics", "hybrid", "kinematic", "none"),
+                   help="execution fidelity (default: the scenario's, physics; hybrid: "
+                        "physics with empty-handed base drives stepped kinematically)")
     p.add_argument("--no-progress", action="store_true",
                    help="quiet: no progress bars (also the embedding model's loading bar) "
                         "and no Drake INFO lines")

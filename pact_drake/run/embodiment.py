@@ -64,7 +64,7 @@ def _clip(first: Task, scene: SceneState, kinds, seed: int, day: int, k: int):
 def _perception_rng(seed: int, day: int, k: int) -> np.random.Generator:
     return np.random.default_rng(derive_seed(seed, "perception", day, k))
 
-FIDELITIES = ("physics", "kinematic", "none")
+FIDELITIES = ("physics", "hybrid", "kinematic", "none")
 
 
 class Embodiment(Protocol):
@@ -233,9 +233,11 @@ class StationEmbodiment:
 
         clip = _clip(first, scene, self.kinds, self.seed, day, k)
         catalog_before = scene.catalog
-        watch = watch_clip(self.station, self.camera, clip, self.perception, self.fidelity,
+        # Hybrid fidelity simulates the person's clip as physics does.
+        clip_fidelity = "physics" if self.fidelity == "hybrid" else self.fidelity
+        watch = watch_clip(self.station, self.camera, clip, self.perception, clip_fidelity,
                            set_down=lambda: self._set_down(scene, clip))
-        if self.fidelity != "physics":
+        if clip_fidelity != "physics":
             self._jump_to_clip_end(scene, clip)
         after = self._object_positions(scene)
         if clip.pelvis:
@@ -334,7 +336,7 @@ def make_embodiment(scenario, fidelity: str, *, seed: int, collaboration: Collab
     """The embodiment of ``fidelity`` (one of :data:`FIDELITIES`)."""
     if fidelity == "none":
         return CatalogEmbodiment(collaboration, seed, kinds, perception)
-    if fidelity in ("physics", "kinematic"):
+    if fidelity in ("physics", "hybrid", "kinematic"):
         return StationEmbodiment(scenario, fidelity, seed=seed, collaboration=collaboration,
                                  kinds=kinds, perception=perception, logger=logger)
     raise ValueError(f"episode.fidelity '{fidelity}' is not one of {FIDELITIES}")

@@ -19,7 +19,11 @@ contact dynamics; at grasp the fingers close on the object and a SAP weld
 constraint (one per object and grasp candidate, added before Finalize by
 :func:`add_grasp_welds` and held by the station as ``station.grasp_welds``) is
 activated, and deactivated at release, after which the object settles
-physically. Fidelity ``kinematic``: the robot's configuration is set along the
+physically. Fidelity ``hybrid`` (opt-in, recorded in meta.json): physics,
+except that a base drive with nothing in the hand and the arm still is stepped
+through kinematically (the resting objects sleep through it anyway, and it is
+most of a goal's simulated time); every arm, gripper and held-object motion is
+simulated. Fidelity ``kinematic``: the robot's configuration is set along the
 same trajectories and the object moves with the gripper, no dynamics. Either
 way the outcome is judged from the final state: the object rests on the target
 surface (catalog.receptacle_under), upright within a tolerance, not moving.
@@ -46,7 +50,9 @@ from planners.pick_place import GoalFailure, GoalPlan, plan_goal, plan_stow
 
 log = logging.getLogger(__name__)
 
-FIDELITIES = ("physics", "kinematic")
+FIDELITIES = ("physics", "hybrid", "kinematic")
+# Fidelities that simulate the arm, the gripper and what it holds under physics.
+PHYSICAL = ("physics", "hybrid")
 
 
 # --------------------------------------------------------------------------
@@ -118,7 +124,10 @@ class AssistanceExecutor:
             the object kinematically and says so in the log).
         config: planning settings.
         seed: every random choice (IK restarts, place spots, OMPL) derives from it.
-        fidelity: "physics" or "kinematic".
+        fidelity: "physics", "hybrid" or "kinematic". ``hybrid`` is physics
+            except that a base drive with nothing in the hand (the arm and the
+            gripper still) is stepped through kinematically in simulated time, and
+            the physics controller then holds the Fetch where the drive ends.
         check_feasibility: decline goals the feasibility check rejects (False: plan
             them anyway; the verdict is still recorded; benchmarks use it to test
             the check against the planner).
@@ -134,11 +143,12 @@ class AssistanceExecutor:
         self.config = config
         self.seed = int(seed)
         self.fidelity = fidelity
+        self.physical = fidelity in PHYSICAL
         self.check_feasibility = bool(check_feasibility)
         self.model = load_fetch_spec()
         self.world = PlanningWorld(station.catalog, station.kinds, config)
         self.welds = deactivate_welds(station)
-        if fidelity == "physics" and not self.welds:
+        if self.physical and not self.welds:
             log.warning(
                 "station has no grasp welds (build it with build_assistance_station); "
                 "physics fidelity will carry objects kinematically"
@@ -240,7 +250,7 @@ class AssistanceExecutor:
             return 0.0
         for motion in motions:
             q_end = self._move(motion)
-        if self.fidelity == "physics":
+        if self.physical:
             st.hold_fetch(q_end)
         return float(sum(m.end_time() - m.start_time() for m in motions))
 
@@ -253,7 +263,7 @@ class AssistanceExecutor:
         for seg in plan.segments:
             carry = None if held_X_GO is None else (plan.goal.object_id, held_X_GO)
             q_end = self._move(seg.trajectory, carry)
-            if self.fidelity == "physics":
+            if self.physical:
                 if held_X_GO is not None and held_weld is None:
                     self._carry_kinematically(held_X_GO, plan.goal.object_id)
                 err = np.abs(st.fetch_positions() - q_end)
@@ -268,7 +278,7 @@ class AssistanceExecutor:
             if seg.event == "grasp":
                 held_X_GO = plan.pick.X_GO
                 X_WO = st.X_WG().multiply(held_X_GO)
-                if self.fidelity == "physics":
+                if self.physical:
                     # Put the object exactly at the weld's pose, then switch the weld on.
                     st.set_object_pose(plan.goal.object_id, X_WO)
                     held_weld = self.welds.get((plan.goal.object_id, plan.pick.candidate.name))
@@ -277,7 +287,7 @@ class AssistanceExecutor:
                 else:
                     st.set_object_pose(plan.goal.object_id, X_WO)
             elif seg.event == "release":
-                if self.fidelity == "physics":
+                if self.physical:
                     expected = st.X_WG().multiply(held_X_GO).translation()
                     actual = st.object_pose(plan.goal.object_id).translation()
                     if held_weld is not None:
@@ -290,7 +300,7 @@ class AssistanceExecutor:
                     st.set_object_pose(plan.goal.object_id, RigidTransform(X.rotation(), p))
                 held_X_GO = None
                 held_weld = None
-        if self.fidelity == "physics":
+        if self.physical:
             st.hold_fetch(q_end)
             st.advance(self.config.settle_time_s)
         return "ok"
@@ -301,12 +311,23 @@ class AssistanceExecutor:
         (sim.kinematic_playback); returns its end configuration."""
         st = self.station
         q_end = trajectory.value(trajectory.end_time()).ravel()
-        if self.fidelity == "physics":
+        if self.fidelity == "hybrid" and carry is None and self._drives_only(trajectory):
+            play_kinematically(st, trajectory, None)
+            st.set_fetch_positions(q_end)
+            st.simulator.Initialize()  # physics goes on from the drive's end time
+        elif self.physical:
             st.command_trajectory(trajectory)
             st.advance(trajectory.end_time() - trajectory.start_time() + 0.05)
         else:
             play_kinematically(st, trajectory, carry)
         return q_end
+
+    def _drives_only(self, trajectory) -> bool:
+        """True if ``trajectory`` moves only the base (and the torso): arm and gripper still."""
+        m = self.model
+        still = np.concatenate([np.setdiff1d(m.arm_torso, m.torso), m.gripper]).astype(int)
+        knots = np.asarray(trajectory.vector_values(trajectory.get_segment_times()), float)
+        return bool(np.all(np.ptp(knots[still], axis=1) < 1e-9))
 
     def _carry_kinematically(self, X_GO: RigidTransform, object_id: str) -> None:
         self.station.set_object_pose(object_id, self.station.X_WG().multiply(X_GO))
@@ -321,7 +342,7 @@ class AssistanceExecutor:
         tilt = upright_error(X_WO)
         body = st.object_body(goal.object_id)
         v = st.plant.EvalBodySpatialVelocityInWorld(st.plant_context(), body).translational()
-        moving = self.fidelity == "physics" and float(np.linalg.norm(v)) > 0.05
+        moving = self.physical and float(np.linalg.norm(v)) > 0.05
         final = (tuple(float(x) for x in p), tuple(float(x) for x in rpy))
         if (
             rec is None
