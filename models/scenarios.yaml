@@ -40,8 +40,12 @@ kinematic_sweep:
     steps_per_day: 12
     fidelity: kinematic
   planning:
-    arm_time_limit_s: 1.0
-    base_time_limit_s: 0.5
+    # Short searches (the solve ends on the check budget, so the sweep stays
+    # deterministic under load; the time limits only cap a pathological solve).
+    arm_check_budget: 10000
+    base_check_budget: 8000
+    arm_time_limit_s: 5.0
+    base_time_limit_s: 5.0
 
 # Free-form (Type 2) collaboration, physics execution.
 free_form:

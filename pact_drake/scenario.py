@@ -510,6 +510,6 @@ def validate_ranges(scenario: Scenario, source: str = "scenario") -> Scenario:
         for i, v in enumerate(items):
             if isinstance(v, (int, float)) and not isinstance(v, bool):
                 sub = f"planning.{f.name}" + (f"[{i}]" if isinstance(value, tuple) else "")
-                _check_range(source, sub, v, 0, strict_lo=f.name.endswith(("_s", "_rad",
-                                                                           "speed", "accel")))
+                _check_range(source, sub, v, 0, strict_lo=f.name.endswith(
+                    ("_s", "_rad", "speed", "accel", "_budget", "_threads")))
     return scenario

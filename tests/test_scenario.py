@@ -34,7 +34,7 @@ def test_quick_and_sweep_values():
     assert load_scenario("quick").episode.steps_per_day == 2
     sweep = load_scenario("kinematic_sweep")
     assert sweep.episode.fidelity == "kinematic"
-    assert sweep.planning.arm_time_limit_s == 1.0
+    assert sweep.planning.arm_check_budget == 10000 and sweep.planning.arm_time_limit_s == 5.0
     assert load_scenario("default") == Scenario(name="default")
 
 
