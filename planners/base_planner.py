@@ -27,6 +27,8 @@ import time
 from dataclasses import dataclass
 
 import numpy as np
+import ompl.base as ob
+import ompl.geometric as og
 
 from pact_drake.fetch import FetchSpec, load_fetch_spec
 from planners.collision import PlanningWorld
@@ -34,11 +36,14 @@ from planners.config import PlanningConfig
 from planners.diff_drive import DriveLimits, add_torso, time_profile, turn_drive_turn
 from planners.ompl_util import (
     COARSE_FIRST,
+    CheckBudget,
     InvalidEndpoint,
     PlanningTimeout,
     all_valid,
     plan_path,
+    planner_class,
     problem_seed,
+    seed_ompl,
 )
 from planners.retime import RetimeError, RetimeResult, sample_trajectory
 
@@ -154,6 +159,8 @@ class BasePlanner:
         if poses is None:
             poses = self._anchored(start, goal, valid_base, edge_step, name)
         if poses is None:
+            poses = self._heading_route(start, goal, valid_base, name)
+        if poses is None:
             raise RetimeError(name, "no turn-drive-turn motion along the planned route is "
                               "collision-free (turns in place sweep the arm)")
         timing_started = time.perf_counter()
@@ -196,12 +203,8 @@ class BasePlanner:
                 ) -> np.ndarray | None:
         """Collision-free turn-drive-turn poses along ``route``'s waypoints (None if none)."""
         lim = self.limits
-        drive_step = self.config.check_step_s * lim.speed
         turn_step = self.config.check_step_s * lim.yaw_rate
-
-        def drive_ok(a: np.ndarray, b: np.ndarray, yaw: float) -> bool:
-            return _samples_valid(np.array([a[0], a[1], yaw]), np.array([b[0], b[1], yaw]),
-                                  valid, drive_step)
+        drive_ok = self._drive_check(valid)
 
         def turn_ok(xy: np.ndarray, yaw: float, turn: float) -> bool:
             return _samples_valid(np.array([xy[0], xy[1], yaw]),
@@ -226,6 +229,39 @@ class BasePlanner:
         route = np.vstack([start, middle, goal])
         return self._follow(route, start, goal, valid)
 
+    def _heading_route(self, start: np.ndarray, goal: np.ndarray, valid, name: str
+                       ) -> np.ndarray | None:
+        """A planar route whose every leg is checked as driven along it (forwards, or
+        backwards up to ``max_reverse``), planned by OMPL in (x, y); the turns at its
+        waypoints are checked when it is followed. None when either step fails."""
+        lo, hi = self._bounds(start, goal)
+        counter = CheckBudget(valid, self.config.base_check_budget, self.config.base_time_limit_s)
+        drive_ok = self._drive_check(counter)
+        max_reverse = self.model.drive.max_reverse
+
+        def leg_ok(a: np.ndarray, b: np.ndarray) -> bool:
+            yaw = math.atan2(b[1] - a[1], b[0] - a[0])
+            if drive_ok(a, b, yaw):
+                return True
+            return float(np.hypot(*(b - a))) <= max_reverse and drive_ok(a, b, yaw + math.pi)
+
+        try:
+            route = plan_planar_route(lo[:2], hi[:2], start[:2], goal[:2], leg_ok,
+                                      self.config.base_planner, counter,
+                                      problem_seed(self.seed, f"{name}/heading"), name)
+        except PlanningTimeout:
+            return None
+        return self._follow(route, start, goal, valid)
+
+    def _drive_check(self, valid):
+        step = self.config.check_step_s * self.limits.speed
+
+        def drive_ok(a: np.ndarray, b: np.ndarray, yaw: float) -> bool:
+            return _samples_valid(np.array([a[0], a[1], yaw]), np.array([b[0], b[1], yaw]),
+                                  valid, step)
+
+        return drive_ok
+
 
 def _with_torso_column(poses: np.ndarray, traj) -> np.ndarray:
     """``poses`` with the torso height at the moment each is reached (the last: the end)."""
@@ -236,3 +272,59 @@ def _with_torso_column(poses: np.ndarray, traj) -> np.ndarray:
     torso += [torso[-1]] * (len(poses) - len(torso))
     torso[-1] = float(traj.value(traj.end_time()).ravel()[3])
     return np.column_stack([poses, torso])
+
+
+class _LegValidator(ob.MotionValidator):
+    """OMPL motion checks of a planar route: the leg as the base drives it."""
+
+    def __init__(self, si, leg_ok) -> None:
+        super().__init__(si)
+        self.leg_ok = leg_ok
+
+    def checkMotion(self, s1, s2, *last_valid) -> bool:  # noqa: N802 (OMPL's name)
+        return bool(self.leg_ok(np.array([s1[0], s1[1]]), np.array([s2[0], s2[1]])))
+
+
+def plan_planar_route(lower: np.ndarray, upper: np.ndarray, start: np.ndarray,
+                      goal: np.ndarray, leg_ok, planner: str, budget: CheckBudget, seed: int,
+                      name: str) -> np.ndarray:
+    """OMPL route (n, 2) from ``start`` to ``goal`` in the box whose every edge passes
+    ``leg_ok(a, b)`` (seeded as planners.ompl_util does; simplified by vertex reduction
+    and shortcuts, which check their new edges the same way). The solve ends on
+    ``budget`` (the checks ``leg_ok`` makes through it, or its wall-clock cap).
+    Raises PlanningTimeout."""
+    seed_ompl(seed)
+    space = ob.RealVectorStateSpace(2)
+    bounds = ob.RealVectorBounds(2)
+    for i in range(2):
+        bounds.setLow(i, float(lower[i]))
+        bounds.setHigh(i, float(upper[i]))
+    space.setBounds(bounds)
+    si = ob.SpaceInformation(space)
+    si.setStateValidityChecker(lambda state: True)  # every check is on an edge
+    validator = _LegValidator(si, leg_ok)
+    si.setMotionValidator(validator)
+    si.setup()
+    s0 = si.allocState()
+    s0[0:2] = [float(start[0]), float(start[1])]
+    g = si.allocState()
+    g[0:2] = [float(goal[0]), float(goal[1])]
+    target = ob.GoalStates(si)
+    target.addState(g)
+    pdef = ob.ProblemDefinition(si)
+    pdef.addStartState(s0)
+    pdef.setGoal(target)
+    algo = planner_class(planner)(si)
+    algo.setProblemDefinition(pdef)
+    algo.setup()
+    status = algo.solve(budget.condition())
+    if str(status) != "Exact solution":
+        raise PlanningTimeout(f"{name}/heading", budget.time_limit_s, str(status), budget.limit())
+    path = pdef.getSolutionPath()
+    simplifier = og.PathSimplifier(si)
+    for _ in range(2):
+        simplifier.reduceVertices(path)
+        simplifier.partialShortcutPath(path)
+    out = np.array([[path.getState(k)[i] for i in range(2)] for k in range(path.getStateCount())])
+    out[0], out[-1] = start, goal
+    return out

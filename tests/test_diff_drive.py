@@ -10,7 +10,7 @@ from pact_drake.fetch import DriveSpec, load_fetch_spec
 from pact_drake.scenario import load_scenario
 from pact_drake.sim.execution import AssistanceExecutor, build_assistance_station
 from pact_drake.world import Goal
-from planners.base_planner import drive_limits
+from planners.base_planner import drive_limits, plan_planar_route
 from planners.config import PlanningConfig
 from planners.diff_drive import (
     DriveLimits,
@@ -22,6 +22,7 @@ from planners.diff_drive import (
     turn_drive_turn,
     wheel_speeds,
 )
+from planners.ompl_util import CheckBudget
 
 M = load_fetch_spec()
 UNIT = DriveLimits(speed=1.0, accel=1.0, yaw_rate=1.0, yaw_accel=1.5)
@@ -127,6 +128,35 @@ def test_sideways_or_skewed_steps_are_not_turn_drive_turn():
     assert not is_turn_drive_turn(np.array([[0, 0, 0], [0, 1, 0]], float))  # sideways
     assert not is_turn_drive_turn(np.array([[0, 0, 0], [1, 0, 0.3]], float))  # turning
     assert is_turn_drive_turn(np.array([[0, 0, 0.3], [math.cos(0.3), math.sin(0.3), 0.3]]))
+
+
+def _crosses_wall(a, b) -> bool:
+    """The segment a-b crosses the wall x = 0, -1 <= y <= 1."""
+    if (a[0] < 0) == (b[0] < 0):
+        return False
+    y = a[1] + (b[1] - a[1]) * (0 - a[0]) / (b[0] - a[0])
+    return abs(y) <= 1.0
+
+
+def test_a_planar_route_checks_each_leg_as_driven():
+    asked = []
+
+    def leg_ok(a, b):
+        asked.append((a.copy(), b.copy()))
+        return not _crosses_wall(a, b)
+
+    def plan():
+        return plan_planar_route(np.array([-3.0, -3.0]), np.array([3.0, 3.0]),
+                                 np.array([-1.0, 0.0]), np.array([1.0, 0.0]), leg_ok,
+                                 "RRTConnect", CheckBudget(lambda q: True, None, 10.0),
+                                 seed=3, name="around the wall")
+
+    route = plan()
+    np.testing.assert_array_equal(route[0], [-1, 0])
+    np.testing.assert_array_equal(route[-1], [1, 0])
+    assert len(route) >= 3 and asked
+    assert not any(_crosses_wall(a, b) for a, b in zip(route[:-1], route[1:], strict=True))
+    np.testing.assert_array_equal(route, plan())  # seeded: the same route
 
 
 # ---------------------------------------------------------------- timing
