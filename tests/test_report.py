@@ -253,17 +253,21 @@ def test_a_one_cell_report_draws_no_pooled_copies(tmp_path):
 # --------------------------------------------------------------------------
 
 
-def _curves(fig) -> set[tuple]:
-    """What a figure shows: every data line's (panel title, x, y), NaNs as None."""
+def _curves_of(ax) -> set[tuple]:
+    """What a panel shows: every data line's (label, ((x, y), ...)), NaNs as None."""
     out = set()
-    for ax in fig.axes:
-        for ln in ax.get_lines():
-            if ln.get_gid() != "data":
-                continue
-            xy = tuple((round(float(x), 9), None if not np.isfinite(y) else round(float(y), 9))
-                       for x, y in zip(ln.get_xdata(), ln.get_ydata(), strict=True))
-            out.add((ln.get_label(), xy))
+    for ln in ax.get_lines():
+        if ln.get_gid() != "data":
+            continue
+        xy = tuple((round(float(x), 9), None if not np.isfinite(y) else round(float(y), 9))
+                   for x, y in zip(ln.get_xdata(), ln.get_ydata(), strict=True))
+        out.add((ln.get_label(), xy))
     return out
+
+
+def _curves(fig) -> set[tuple]:
+    """What a figure shows: the data lines of all its panels."""
+    return {c for ax in fig.axes for c in _curves_of(ax)}
 
 
 @pytest.fixture(scope="module")
@@ -294,6 +298,17 @@ def test_each_figure_shows_what_no_other_does(real_sweep):
         assert curves, f"{name} shows no data"
     for a, b in itertools.permutations(shown, 2):
         assert not shown[a] <= shown[b], f"{a} repeats what {b} shows"
+    panels = {(name, ax.get_title()): frozenset(_curves_of(ax)) for name, fig in
+              figures.items() for ax in fig.axes if _curves_of(ax)}
+    for a, b in itertools.combinations(panels, 2):
+        assert panels[a] != panels[b], f"panel {a} repeats panel {b}"
+    # Why ask_policy_quality draws no intent precision: it is ask_impact's intent F1 gain.
+    from pact_drake.run.report_stats import ask_quality_by_day
+
+    pairs = [(q["intent_ask_precision"], g["intent_f1_gain"]) for r in runs
+             for q, g in zip(ask_quality_by_day(r.records), r.gains_by_day, strict=True)]
+    assert any(np.isfinite(p) for p, _ in pairs)
+    assert all(p == pytest.approx(g, nan_ok=True) for p, g in pairs)
     # The two duplicates the issue names are gone: intent accuracy equals intent F1 in
     # these runs, and the ASK policy quality is no second view of the ASK rate.
     assert all(d["intent_accuracy"] == d["intent_f1"] for r in runs for d in r.days)

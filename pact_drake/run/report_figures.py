@@ -12,8 +12,9 @@ Conventions (what a reader of the paper expects):
 * no figure repeats another: intent accuracy (equal to intent F1 whenever one intent
   is kept per step) stays in the tables only; the pooled figures are drawn only when
   the runs span more than one (type, setting) cell; ASK policy quality is the
-  per-day precision and recall of the questions against the judge's labels, not a
-  second view of the ASK rate.
+  per-day recall of the intent questions and precision and recall of the task
+  questions against the judge's labels, not a second view of the ASK rate (intent
+  precision would repeat ask impact's intent F1 gain: an answer fixes the intent).
 
 Every plotted data line has ``gid="data"`` (reference lines do not), so tests can
 compare what the figures show.
@@ -221,7 +222,8 @@ class FigureSet:
     def scatter_pooled(self):
         fig, ax = plt().subplots(figsize=(6.4, 4.6))
         self._scatter(ax, self.runs)
-        return _finish(fig, np.array([ax]), "Task accuracy vs ASK rate, every run",
+        return _finish(fig, np.array([ax]), "Task accuracy vs ASK rate, all types and settings "
+                                            "pooled",
                        "Mean over runs; bars: 95% interval (exact bootstrap below 5 runs, "
                        "Student t from 5), clipped to the axes' range.")
 
@@ -253,7 +255,8 @@ class FigureSet:
                        "Mean over seeds of each step's moving average.")
 
     def ask_quality(self, t: int, s: str, k: int):
-        fig, axes = plt().subplots(1, 4, figsize=(16, 3.6), squeeze=False)
+        fig, axes = plt().subplots(1, len(QUALITY_KEYS), figsize=(4 * len(QUALITY_KEYS), 3.6),
+                                   squeeze=False)
         quality = {id(r): ask_quality_by_day(r.records) for r in self.sel(t, s)}
         for ax, key, title in zip(axes[0], QUALITY_KEYS, QUALITY_TITLES, strict=True):
             days = []

@@ -66,11 +66,12 @@ def grouped(rows: Iterable[dict], key: str, value: str,
     return xs, [s[0] for s in stats], [s[1] for s in stats], [s[2] for s in stats]
 
 
-QUALITY_KEYS = ("intent_ask_precision", "intent_ask_recall", "task_ask_precision",
-                "task_ask_recall")
-QUALITY_TITLES = ("Intent ASK precision (asked and needed / asked)",
-                  "Intent ASK recall (asked and needed / needed)",
-                  "Task ASK precision", "Task ASK recall")
+# Drawn in ask_policy_quality_*.png. Intent ASK precision is computed but not drawn: an
+# answer fixes the intent, so it equals ask_impact's intent F1 gain (every run tried).
+QUALITY_KEYS = ("intent_ask_recall", "task_ask_precision", "task_ask_recall")
+QUALITY_TITLES = ("Intent ASK recall (asked and needed / needed)",
+                  "Task ASK precision (asked and needed / asked)",
+                  "Task ASK recall (asked and needed / needed)")
 
 
 def _ratio(a: int, b: int) -> float:
@@ -78,8 +79,8 @@ def _ratio(a: int, b: int) -> float:
 
 
 def ask_quality_by_day(records: Sequence[StepRecord]) -> list[dict]:
-    """One row per day: ``day`` and the :data:`QUALITY_KEYS` (NaN where undefined:
-    no question asked, or none needed)."""
+    """One row per day: ``day`` and each stage's ``*_ask_precision`` and
+    ``*_ask_recall`` (NaN where undefined: no question asked, or none needed)."""
     days: dict[int, list[StepRecord]] = {}
     for r in records:
         days.setdefault(r.day, []).append(r)
