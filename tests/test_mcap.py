@@ -12,6 +12,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from foxglove_schemas_protobuf.CameraCalibration_pb2 import CameraCalibration
+from foxglove_schemas_protobuf.CompressedImage_pb2 import CompressedImage
 from foxglove_schemas_protobuf.FrameTransforms_pb2 import FrameTransforms
 from foxglove_schemas_protobuf.JointStates_pb2 import JointStates
 from foxglove_schemas_protobuf.SceneUpdate_pb2 import SceneUpdate
@@ -38,7 +40,9 @@ from pact_drake.logs.mcap_log import (
 from tests.fixtures.logged_steps import DAY, HOUR, STEP, hand_record, logged_step
 
 PROTO_TYPES = {"foxglove.FrameTransforms": FrameTransforms, "foxglove.JointStates": JointStates,
-               "foxglove.SceneUpdate": SceneUpdate}
+               "foxglove.SceneUpdate": SceneUpdate,
+               "foxglove.CameraCalibration": CameraCalibration,
+               "foxglove.CompressedImage": CompressedImage}
 
 
 def read_all(path: Path) -> tuple[list[tuple[str, int, object]], dict[str, dict[str, str]]]:
@@ -542,3 +546,34 @@ def test_benchmark_log_mcap_gives_every_run_directory_an_mcap(tmp_path, capsys):
     capsys.readouterr()
     assert main(["view", str(runs[0].path)]) == 0
     assert "episode.mcap" in capsys.readouterr().out
+
+
+@pytest.mark.slow
+def test_kinematic_episode_logs_every_plan_it_executes(tmp_path):
+    """A real kinematic episode step (OMPL, TOPP-RA, the executor's kinematic playback):
+    its MCAP has each executed trajectory on /plan/* and /tf at 10 Hz over their whole
+    simulated duration; its Meshcat recording holds the motion."""
+    from pact_drake.run.episode import run_episode
+    from pact_drake.scenario import load_scenario
+
+    sc = load_scenario("default", ["episode.fidelity=kinematic", "episode.steps_per_day=1",
+                                   "episode.days=1", "planning.arm_time_limit_s=30",
+                                   "planning.base_time_limit_s=30"])
+    result = run_episode(sc, tmp_path / "run", progress=False,
+                         logger=LoggingConfig(record="step"))
+    (record,) = result.records
+    executed = [g for g in record.outcome.goals if g.trajectory_duration_s > 0]
+    assert executed, "the step executed no goal; pick another seed for this test"
+    msgs, _ = read_all(tmp_path / "run" / "episode.mcap")
+    knots = [m[2] for m in msgs if m[0] == Topics.PLAN_KNOTS]
+    planned = sum(k["duration_s"] for k in knots)
+    assert planned >= sum(g.trajectory_duration_s for g in executed) - 1e-6
+    for topic in (Topics.PLAN_EE, Topics.PLAN_FRAMES):
+        assert sum(m[0] == topic for m in msgs) == len(knots)
+    tf = [m[1] for m in msgs if m[0] == Topics.TF and any(
+        t.child_frame_id == "fetch/base_link" for t in m[2].transforms)]
+    span = (max(tf) - min(tf)) / NS_PER_S
+    assert planned - 0.2 <= span <= planned + 0.2  # the motion spans the plans' time
+    assert abs(len(tf) - planned / 0.1) <= len(knots) + 2  # 10 Hz, one period per plan
+    html = tmp_path / "run" / "meshcat" / "step_0000.html"
+    assert html.stat().st_size > 3_000_000  # the scene (2.6 MB) plus the animation
