@@ -7,12 +7,16 @@ elbow, wrist and knee positive = flexion (limb forward / bent), spine and
 neck positive = bend forward, shoulder roll positive = arm raised sideways.
 The pelvis frame is at the hip-joint centre, 0.93 m up when standing.
 
-Clips are plausible, not physical: the person walks a straight line (turn,
-walk, turn) to a standoff in front of a receptacle (the free side nearest to
-where they come from), reaches with a simple sagittal-plane solution (lean
-the spine, squat for low surfaces, point the arm at the target), and plays
-small cyclic motions for activities (read, type, watch, brush teeth, cook,
-stir, drink, eat, exercise, wipe, ...). Furniture is not avoided.
+Clips are plausible, not physical: the person walks to a standoff in front of a
+receptacle (the free side nearest to where they come from) along a path around
+the furniture and walls (:class:`pact_drake.nav_grid.NavGrid`, A* for a disc of
+``footprint_radius`` then line-of-sight smoothing; turn, walk, turn at every
+corner, short first and last strides, straight in facing the receptacle at the
+end), reaches with a simple sagittal-plane solution (lean the spine, squat with
+the hips back for low surfaces, raise the hand, then a two-link arm puts the palm
+on the target from above), and plays small cyclic motions for activities (read,
+type, watch, brush teeth, cook, stir, drink, eat, exercise, wipe, ...); postures
+are in :mod:`human.poses`. See docs/person_motion.md.
 
 ``pick_place`` clips carry the object: it rides in the right hand from
 ``pick_time`` to ``place_time`` and is set down at ``place_position`` (its
@@ -28,8 +32,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from human.poses import CARRY, JOINT_INDEX, STAND, activity_cycle, joints
+from pact_drake.nav_grid import NavGrid
 from pact_drake.world import (
-    HUMANOID_JOINTS,
     MotionClip,
     ObjectKind,
     Receptacle,
@@ -38,8 +43,6 @@ from pact_drake.world import (
     Vec3,
 )
 
-N_JOINTS = len(HUMANOID_JOINTS)
-_J = {name: k for k, name in enumerate(HUMANOID_JOINTS)}
 SEAT_KINDS = frozenset({"sofa", "bed", "armchair", "chair", "bench"})
 SITTING_MOTIONS = frozenset(
     {"read", "type", "watch", "eat", "sit", "rest", "write", "play", "call", "drink"}
@@ -54,8 +57,9 @@ class MotionConfig:
     walk_speed: float = 1.0  # m/s
     turn_speed: float = 2.0  # rad/s
     stride_period: float = 1.0  # s per gait cycle
+    gait_ramp: float = 0.45  # m over which the stride grows from and shrinks to standing
     keyframe_dt: float = 0.25  # s between walking keyframes
-    standoff: float = 0.30  # pelvis distance beyond the surface edge
+    standoff: float = 0.35  # pelvis distance beyond the surface edge
     reach_time: float = 0.8
     grasp_time: float = 0.3
     retract_time: float = 0.6
@@ -63,23 +67,28 @@ class MotionConfig:
     activity_time: float = 6.0
     activity_period: float = 1.2
     chair_height: float = 0.47  # virtual chair in front of desks and tables
+    chair_back: float = 0.25  # the virtual chair this far behind the standoff (forearms clear)
+    chair_step_time: float = 0.5  # stepping back to the chair, and up to the table after
+    seat_pelvis: float = 0.11  # pelvis above a sofa or bed top when sitting (thighs clear)
+    palm_clearance: float = 0.11  # palm centre above the surface when reaching (hand clear)
     shoulder_above_spine: float = 0.36
     spine_above_pelvis: float = 0.10
     shoulder_side: float = 0.20
     arm_length: float = 0.65  # shoulder to palm
     place_margin: float = 0.02  # clearance to the surface edge and other objects
+    # The walking person's footprint (a disc about the pelvis axis): the standing
+    # humanoid reaches 0.255 m (shoulder spheres), a carried object's hand (CARRY)
+    # 0.37 m in front, swept round by every turn; narrow passages fall back to the body.
+    footprint_radius: float = 0.42
+    body_radius: float = 0.27
+    approach: float = 0.3  # m walked straight in, facing the receptacle, at the end
+    side_step: float = 0.5  # at most this far stepped sideways into a tight spot
+    nav_resolution: float = 0.05  # m per navigation-grid cell
+    plan_walks: bool = True  # False: the old straight lines (through furniture)
 
 
-def joints(**angles: float) -> tuple[float, ...]:
-    """A joint vector in HUMANOID_JOINTS order; unspecified joints are 0."""
-    q = [0.0] * N_JOINTS
-    for name, value in angles.items():
-        q[_J[name]] = float(value)
-    return tuple(q)
-
-
-STAND = joints()
-CARRY = joints(r_shoulder_pitch=0.5, r_elbow=1.3, r_wrist=0.2)
+_UPPER_ARM = 0.30  # shoulder to elbow (humanoid.urdf)
+_FOREARM_TO_PALM = 0.34  # elbow to wrist 0.25, wrist to the palm centre 0.09
 
 
 def _wrap(a: float) -> float:
@@ -92,36 +101,73 @@ def surface_point(rec: Receptacle, xy: tuple[float, float]) -> tuple[float, floa
     return rec.center[0] + c * xy[0] - s * xy[1], rec.center[1] + s * xy[0] + c * xy[1]
 
 
-def _inside_furniture(catalog: SceneCatalog, xy: tuple[float, float]) -> bool:
-    for f in catalog.furniture:
-        for b in f.boxes:
-            c, s = math.cos(-b.yaw), math.sin(-b.yaw)
-            dx, dy = xy[0] - b.center[0], xy[1] - b.center[1]
-            u, v = c * dx - s * dy, s * dx + c * dy
-            if abs(u) < b.size[0] / 2 + 0.15 and abs(v) < b.size[1] / 2 + 0.15:
-                return True
-    return False
+_GRIDS: dict[tuple, NavGrid] = {}
+
+
+def nav_grid(catalog: SceneCatalog, cfg: MotionConfig, radius: float | None = None) -> NavGrid:
+    """The walking grid of ``catalog``'s walls and furniture for a disc of ``radius``
+    (default ``cfg.footprint_radius``), cached per layout."""
+    radius = cfg.footprint_radius if radius is None else radius
+    key = (catalog.rooms, catalog.walls, catalog.furniture, radius, cfg.nav_resolution)
+    grid = _GRIDS.get(key)
+    if grid is None:
+        if len(_GRIDS) > 16:
+            _GRIDS.clear()
+        grid = _GRIDS[key] = NavGrid.for_scene(catalog, radius, cfg.nav_resolution)
+    return grid
+
+
+def walk_path(
+    catalog: SceneCatalog, start: tuple[float, float], goal: tuple[float, float],
+    cfg: MotionConfig,
+) -> list[tuple[float, float]]:
+    """The waypoints (start and goal included) the person walks from ``start`` to ``goal``:
+    around furniture and walls for the footprint (where a passage is too narrow for it,
+    for the bare body, ``body_radius``), or a straight line when ``cfg.plan_walks`` is
+    off or no path exists."""
+    if cfg.plan_walks and catalog.rooms:
+        for radius in (cfg.footprint_radius, cfg.body_radius):
+            path = nav_grid(catalog, cfg, radius).plan(start, goal)
+            if path is not None:
+                return path
+    return [start, goal]
 
 
 def standoff_pose(
     catalog: SceneCatalog, rec: Receptacle, from_xy: tuple[float, float], cfg: MotionConfig
 ) -> tuple[float, float, float]:
-    """(x, y, yaw) in front of ``rec`` facing it: the free side nearest ``from_xy``."""
+    """(x, y, yaw) in front of ``rec`` facing it, ``cfg.standoff`` beyond an edge.
+
+    The middle of the free side nearest ``from_xy``; where no middle is free for the
+    footprint, a free spot slid along a side (nearest the middle); then the same for
+    the bare body (``body_radius``); else the nearest middle."""
+    grids = ([nav_grid(catalog, cfg), nav_grid(catalog, cfg, cfg.body_radius)]
+             if catalog.rooms else [])
     options = []
     for axis, sign in ((0, 1.0), (0, -1.0), (1, 1.0), (1, -1.0)):
-        local = [0.0, 0.0]
-        local[axis] = sign * (rec.extent[axis] / 2 + cfg.standoff)
-        xy = surface_point(rec, (local[0], local[1]))
-        yaw = math.atan2(rec.center[1] - xy[1], rec.center[0] - xy[0])
-        try:
-            in_room = catalog.room(rec.room).contains(xy)
-        except KeyError:
-            in_room = True
-        free = in_room and not _inside_furniture(catalog, xy)
-        dist = math.hypot(xy[0] - from_xy[0], xy[1] - from_xy[1])
-        options.append((not free, dist, (xy[0], xy[1], yaw)))
-    options.sort(key=lambda o: (o[0], o[1]))
-    return options[0][2]
+        half_edge = rec.extent[1 - axis] / 2
+        slides = [0.0] + [s * k * 0.1 for k in range(1, int(half_edge / 0.1) + 1)
+                          for s in (1.0, -1.0)]
+        for slide in slides:
+            local = [0.0, 0.0]
+            local[axis] = sign * (rec.extent[axis] / 2 + cfg.standoff)
+            local[1 - axis] = slide
+            xy = surface_point(rec, (local[0], local[1]))
+            normal = rec.yaw + (0.0 if axis == 0 else math.pi / 2) + (math.pi if sign > 0 else 0)
+            try:
+                in_room = catalog.room(rec.room).contains(xy)
+            except KeyError:
+                in_room = True
+            tier = next((k for k, g in enumerate(grids) if g.is_free(xy)), len(grids))
+            if not in_room:
+                tier = len(grids)
+            if tier == len(grids) and slide != 0.0:
+                continue
+            dist = math.hypot(xy[0] - from_xy[0], xy[1] - from_xy[1])
+            rank = 2 * tier + (slide != 0.0)
+            options.append((rank, abs(slide), dist, (xy[0], xy[1], _wrap(normal))))
+    options.sort(key=lambda o: o[:3])
+    return options[0][3]
 
 
 class _ClipBuilder:
@@ -158,14 +204,50 @@ class _ClipBuilder:
             return
         self.key(abs(dyaw) / self.cfg.turn_speed + 0.1, (x, y, z, yaw0 + dyaw), q)
 
-    def walk_to(self, xy: tuple[float, float], carrying: bool) -> None:
+    def walk_along(self, catalog: SceneCatalog, standoff: tuple[float, float, float],
+                   carrying: bool) -> None:
+        """Walk to the standoff (x, y, yaw) around the furniture (:func:`walk_path`),
+        turning at corners, and face along its yaw. The last ``approach`` metres come
+        straight in along the yaw where that is free: the person (and a carried object)
+        arrives facing the receptacle instead of turning round next to it."""
+        cfg = self.cfg
+        x, y, yaw = standoff
+        pre = (x - cfg.approach * math.cos(yaw), y - cfg.approach * math.sin(yaw))
+        path = None
+        if cfg.plan_walks and catalog.rooms and math.dist(self.pose[:2], (x, y)) > cfg.approach:
+            body = nav_grid(catalog, cfg, cfg.body_radius)
+            if body.is_free(pre) and body.segment_free(pre, (x, y)):
+                path = walk_path(catalog, self.pose[:2], pre, cfg) + [(x, y)]
+        points = (path or walk_path(catalog, self.pose[:2], (x, y), cfg))[1:]
+        grid = nav_grid(catalog, cfg) if catalog.rooms else None
+        for k, waypoint in enumerate(points):
+            if grid is None or grid.is_free(waypoint):
+                self.walk_to(waypoint, carrying)
+                continue
+            # a tight spot: walk up to ``side_step`` short of it, turn to the way out (or
+            # the final yaw) while still in the open and step in without turning, so
+            # that the carried hand swings nothing round
+            x0, y0 = self.pose[:2]
+            dist = math.dist((x0, y0), waypoint)
+            if dist > cfg.side_step:
+                a = 1.0 - cfg.side_step / dist
+                self.walk_to((x0 + a * (waypoint[0] - x0), y0 + a * (waypoint[1] - y0)), carrying)
+            after = points[k + 1] if k + 1 < len(points) else None
+            face = (yaw if after is None else
+                    math.atan2(after[1] - waypoint[1], after[0] - waypoint[0]))
+            self.walk_to(waypoint, carrying, face)
+        self.turn_to(yaw, CARRY if carrying else STAND)
+
+    def walk_to(self, xy: tuple[float, float], carrying: bool, face: float | None = None
+                ) -> None:
+        """Turn towards ``xy`` (or to ``face``: a side step) and walk there straight."""
         cfg = self.cfg
         x0, y0, _, _ = self.pose
         dist = math.hypot(xy[0] - x0, xy[1] - y0)
         base = CARRY if carrying else STAND
         if dist < 0.05:
             return
-        heading = math.atan2(xy[1] - y0, xy[0] - x0)
+        heading = math.atan2(xy[1] - y0, xy[0] - x0) if face is None else face
         self.turn_to(heading, base)
         heading = self.pose[3]
         duration = dist / cfg.walk_speed
@@ -173,15 +255,19 @@ class _ClipBuilder:
         for k in range(1, n + 1):
             s = k / n
             phase = 2.0 * math.pi * (s * duration) / cfg.stride_period
-            swing = math.sin(phase) if k < n else 0.0
+            # the first and last steps are short: the feet stay inside the footprint
+            ramp = min(1.0, s * dist / cfg.gait_ramp, (1.0 - s) * dist / cfg.gait_ramp)
+            if face is not None:
+                ramp *= 0.3  # a side step: a small shuffle
+            swing = math.sin(phase) * ramp
             q = list(base)
-            q[_J["l_hip_pitch"]] = 0.35 * swing
-            q[_J["r_hip_pitch"]] = -0.35 * swing
-            q[_J["l_knee"]] = 0.5 * max(0.0, -swing)
-            q[_J["r_knee"]] = 0.5 * max(0.0, swing)
-            q[_J["l_shoulder_pitch"]] = -0.3 * swing
+            q[JOINT_INDEX["l_hip_pitch"]] = 0.35 * swing
+            q[JOINT_INDEX["r_hip_pitch"]] = -0.35 * swing
+            q[JOINT_INDEX["l_knee"]] = 0.5 * max(0.0, -swing)
+            q[JOINT_INDEX["r_knee"]] = 0.5 * max(0.0, swing)
+            q[JOINT_INDEX["l_shoulder_pitch"]] = -0.3 * swing
             if not carrying:
-                q[_J["r_shoulder_pitch"]] = 0.3 * swing
+                q[JOINT_INDEX["r_shoulder_pitch"]] = 0.3 * swing
             bob = 0.015 * abs(swing)
             self.key(
                 duration / n,
@@ -205,6 +291,11 @@ def reach_posture(
     drop = float(np.clip(lean_shoulder - (target[2] + 0.5), 0.0, 0.4))
     squat = math.acos(1.0 - drop / 0.86)
     pelvis_z = cfg.pelvis_height - 0.86 * (1.0 - math.cos(squat))
+    # the hips go back as far as the knees would come forward: the knees stay where
+    # the standing body was, clear of the furniture in front
+    back = 0.43 * math.sin(squat)
+    x, y = x - back * math.cos(yaw), y - back * math.sin(yaw)
+    forward += back
     spine = 0.0
     for spine in np.linspace(0.0, 1.4, 29):
         sx = cfg.shoulder_above_spine * math.sin(spine)
@@ -214,12 +305,19 @@ def reach_posture(
     sx = cfg.shoulder_above_spine * math.sin(spine)
     sz = pelvis_z + cfg.spine_above_pelvis + cfg.shoulder_above_spine * math.cos(spine)
     arm_angle = math.atan2(forward - sx, sz - target[2])  # from straight down, forward positive
+    # two-link arm (upper arm, forearm to palm): bend the elbow so that the palm stops
+    # at the target instead of overshooting it; a far target keeps the elbow at 0.2
+    upper, lower = _UPPER_ARM, _FOREARM_TO_PALM
+    d = math.hypot(forward - sx, target[2] - sz)
+    cos_e = (d * d - upper * upper - lower * lower) / (2.0 * upper * lower)
+    elbow = max(0.2, math.acos(float(np.clip(cos_e, -1.0, 1.0))))
+    arm_angle -= math.atan2(lower * math.sin(elbow), upper + lower * math.cos(elbow))
     shoulder = float(np.clip(arm_angle - spine, -1.0, 3.1))
     q = joints(
         spine_pitch=float(spine),
         neck_pitch=0.3,
         r_shoulder_pitch=shoulder,
-        r_elbow=0.2,
+        r_elbow=float(min(elbow, 2.4)),
         r_wrist=0.1,
         l_hip_pitch=squat,
         r_hip_pitch=squat,
@@ -287,83 +385,56 @@ def _object_world(catalog: SceneCatalog, kinds: dict[str, ObjectKind], object_id
     return x, y, rec.center[2] + h / 2
 
 
-def _activity_cycle(motion: str, phase: float, seated: bool) -> tuple[float, ...]:
-    """Joints at a phase (0..1) of one activity cycle."""
-    w = math.sin(2.0 * math.pi * phase)
-    sit = dict(l_hip_pitch=1.5, r_hip_pitch=1.5, l_knee=1.5, r_knee=1.5) if seated else {}
-    table = {
-        "read": dict(l_shoulder_pitch=0.9, r_shoulder_pitch=0.9, l_elbow=1.4, r_elbow=1.4,
-                     neck_pitch=0.45, r_wrist=0.15 * w),
-        "type": dict(l_shoulder_pitch=0.6, r_shoulder_pitch=0.6, l_elbow=1.1, r_elbow=1.1,
-                     neck_pitch=0.3, l_wrist=0.2 * w, r_wrist=-0.2 * w),
-        "watch": dict(l_shoulder_pitch=0.3, r_shoulder_pitch=0.3, l_elbow=1.0, r_elbow=1.0,
-                      spine_pitch=-0.15, neck_pitch=-0.05 * w),
-        "brush_teeth": dict(r_shoulder_pitch=0.9, r_shoulder_roll=0.3, r_elbow=2.2,
-                            r_wrist=0.3 * w, neck_pitch=0.2),
-        "cook": dict(spine_pitch=0.15, r_shoulder_pitch=0.7, l_shoulder_pitch=0.6, r_elbow=1.0,
-                     l_elbow=1.0, r_shoulder_roll=0.3 + 0.2 * w, neck_pitch=0.4),
-        "stir": dict(spine_pitch=0.15, r_shoulder_pitch=0.7, r_elbow=1.1,
-                     r_shoulder_roll=0.3 + 0.25 * w, l_shoulder_pitch=0.4, l_elbow=0.9,
-                     neck_pitch=0.4),
-        "drink": dict(r_shoulder_pitch=0.5 + 0.3 * max(0.0, w), r_elbow=1.4 + 0.9 * max(0.0, w),
-                      neck_pitch=-0.3 * max(0.0, w)),
-        "eat": dict(r_shoulder_pitch=0.5 + 0.3 * max(0.0, w), r_elbow=1.3 + 1.0 * max(0.0, w),
-                    l_shoulder_pitch=0.4, l_elbow=1.2, neck_pitch=0.3),
-        "wipe": dict(spine_pitch=0.4, r_shoulder_pitch=0.9, r_elbow=0.4,
-                     r_shoulder_roll=0.35 + 0.3 * w, neck_pitch=0.4),
-        "sit": dict(l_shoulder_pitch=0.2, r_shoulder_pitch=0.2, l_elbow=0.8, r_elbow=0.8,
-                    neck_pitch=0.05 * w),
-        "rest": dict(spine_pitch=-0.3, l_shoulder_pitch=0.1, r_shoulder_pitch=0.1,
-                     neck_pitch=-0.1 + 0.05 * w),
-        "write": dict(r_shoulder_pitch=0.5, r_elbow=1.4, r_wrist=0.15 * w, l_shoulder_pitch=0.4,
-                      l_elbow=1.2, neck_pitch=0.5, spine_pitch=0.2),
-        "play": dict(l_shoulder_pitch=0.7, r_shoulder_pitch=0.7, l_elbow=1.2, r_elbow=1.2,
-                     l_wrist=0.3 * w, r_wrist=0.3 * w, neck_pitch=0.3),
-        "stretch": dict(l_shoulder_pitch=1.5 + 1.3 * max(0.0, w),
-                        r_shoulder_pitch=1.5 + 1.3 * max(0.0, w),
-                        spine_pitch=0.3 * max(0.0, -w)),
-        "exercise": dict(l_shoulder_pitch=1.4, r_shoulder_pitch=1.4),
-        "wash": dict(spine_pitch=0.25, l_shoulder_pitch=0.7, r_shoulder_pitch=0.7, l_elbow=1.2,
-                     r_elbow=1.2, l_wrist=0.3 * w, r_wrist=-0.3 * w, neck_pitch=0.4),
-        "fold": dict(spine_pitch=0.3, l_shoulder_pitch=0.8, r_shoulder_pitch=0.8,
-                     l_elbow=0.6 + 0.4 * w, r_elbow=0.6 + 0.4 * w, neck_pitch=0.4),
-        "water": dict(r_shoulder_pitch=0.8, r_elbow=0.5, r_wrist=0.4 + 0.3 * w),
-        "call": dict(r_shoulder_pitch=0.6, r_shoulder_roll=0.4, r_elbow=2.4, neck_pitch=0.1 * w),
-        "groom": dict(l_shoulder_pitch=1.4, r_shoulder_pitch=1.4, l_elbow=2.0, r_elbow=2.0,
-                      r_wrist=0.3 * w),
-    }  # fmt: skip
-    angles = dict(table.get(motion, table["sit"]))
-    angles.update({k: v for k, v in sit.items() if k not in angles})
-    if motion == "exercise":  # squats
-        depth = 0.6 * max(0.0, w)
-        angles.update(l_hip_pitch=depth, r_hip_pitch=depth, l_knee=2 * depth, r_knee=2 * depth,
-                      spine_pitch=0.3 * depth)  # fmt: skip
-    return joints(**angles)
-
-
 def _squat_height(q: tuple[float, ...], cfg: MotionConfig) -> float:
-    hip = q[_J["l_hip_pitch"]]
+    hip = q[JOINT_INDEX["l_hip_pitch"]]
     return cfg.pelvis_height - 0.86 * (1.0 - math.cos(hip))
+
+
+def _palm_target(target: Vec3, surface_z: float, cfg: MotionConfig) -> Vec3:
+    """Where the palm goes for an object at ``target``: never lower than
+    ``palm_clearance`` above the surface, so the hand stays out of it."""
+    return target[0], target[1], max(target[2], surface_z + cfg.palm_clearance)
+
+
+def _tucked(q: tuple[float, ...]) -> tuple[float, ...]:
+    """``q`` with the right elbow bent up: the hand raised close to the body, so that
+    it comes down onto a surface instead of sweeping through its front."""
+    out = list(q)
+    out[JOINT_INDEX["r_elbow"]] = min(2.4, q[JOINT_INDEX["r_elbow"]] + 1.2)
+    return tuple(out)
+
+
+def _reach(b: _ClipBuilder, target: Vec3, cfg: MotionConfig) -> tuple:
+    """Raise the hand (arm tucked), then extend it to ``target``; returns the pelvis and
+    joints at the target."""
+    pelvis, q = reach_posture(b.pose, target, cfg)
+    b.key(0.5 * cfg.reach_time, pelvis, _tucked(q))
+    b.key(0.5 * cfg.reach_time, pelvis, q)
+    return pelvis, q
+
+
+def _retract(b: _ClipBuilder, pelvis: tuple, q: tuple[float, ...], end: tuple[float, ...],
+             cfg: MotionConfig) -> None:
+    """Draw the hand back up (tucked) and stand up into ``end``."""
+    x, y, _, yaw = pelvis
+    b.key(0.5 * cfg.retract_time, pelvis, _tucked(q))
+    b.key(0.5 * cfg.retract_time, (x, y, cfg.pelvis_height, yaw), end)
 
 
 def _pick(b: _ClipBuilder, target: Vec3, cfg: MotionConfig) -> float:
     """Reach to ``target`` and grasp; returns the grasp time. Ends in CARRY."""
-    pelvis, q = reach_posture(b.pose, target, cfg)
-    b.key(cfg.reach_time, pelvis, q)
+    pelvis, q = _reach(b, target, cfg)
     b.key(cfg.grasp_time, pelvis, q)
     grasp = b.t
-    x, y, _, yaw = pelvis
-    b.key(cfg.retract_time, (x, y, cfg.pelvis_height, yaw), CARRY)
+    _retract(b, pelvis, q, CARRY, cfg)
     return grasp
 
 
 def _place(b: _ClipBuilder, target: Vec3, cfg: MotionConfig) -> float:
-    pelvis, q = reach_posture(b.pose, target, cfg)
-    b.key(cfg.reach_time, pelvis, q)
+    pelvis, q = _reach(b, target, cfg)
     release = b.t
     b.key(cfg.grasp_time, pelvis, q)
-    x, y, _, yaw = pelvis
-    b.key(cfg.retract_time, (x, y, cfg.pelvis_height, yaw), STAND)
+    _retract(b, pelvis, q, STAND, cfg)
     return release
 
 
@@ -391,14 +462,13 @@ def clip_for_task(
 
     # 1. fetch the object
     sx, sy, syaw = standoff_pose(catalog, source, start_xy_yaw[:2], cfg)
-    b.walk_to((sx, sy), carrying=False)
-    b.turn_to(syaw, STAND)
-    pick_time = _pick(b, _object_world(catalog, kinds, obj.id), cfg)
+    b.walk_along(catalog, (sx, sy, syaw), carrying=False)
+    pick_time = _pick(b, _palm_target(_object_world(catalog, kinds, obj.id), source.center[2],
+                                      cfg), cfg)
 
     # 2. go to the target receptacle
     tx, ty, tyaw = standoff_pose(catalog, target, (sx, sy), cfg)
-    b.walk_to((tx, ty), carrying=True)
-    b.turn_to(tyaw, CARRY)
+    b.walk_along(catalog, (tx, ty, tyaw), carrying=True)
 
     # 3. (activity) do the motion there
     if task.kind == "activity" and task.motion:
@@ -408,7 +478,8 @@ def clip_for_task(
     u, v = free_spot(catalog, kinds, target, obj.id, (tx, ty), rng, cfg)
     px, py = surface_point(target, (u, v))
     height = kinds[obj.kind].size[2] if obj.kind in kinds else 0.1
-    place_time = _place(b, (px, py, target.center[2] + height / 2), cfg)
+    place_time = _place(b, _palm_target((px, py, target.center[2] + height / 2),
+                                        target.center[2], cfg), cfg)
     b.hold(0.3)
     return MotionClip(
         name=task.motion if task.kind == "activity" and task.motion else "pick_place",
@@ -442,24 +513,31 @@ def _do_activity(
         x, y = rec.center[0] + dx * inset, rec.center[1] + dy * inset
         b.turn_to(out, CARRY)
         out = b.pose[3]
-        pelvis_z = rec.center[2] + 0.08
-        b.key(cfg.sit_time, (x, y, pelvis_z, out), _activity_cycle("sit", 0.0, True))
+        pelvis_z = rec.center[2] + cfg.seat_pelvis
+        b.key(cfg.sit_time, (x, y, pelvis_z, out), activity_cycle("sit", 0.0, True))
         pose = (x, y, pelvis_z, out)
-    elif seated:  # a virtual chair in front of a desk or table
+    elif seated:  # a virtual chair in front of a desk or table, set back for the forearms
         pelvis_z = cfg.chair_height + 0.05
-        pose = (tx, ty, pelvis_z, tyaw)
-        b.key(cfg.sit_time, pose, _activity_cycle("sit", 0.0, True))
+        x = tx - cfg.chair_back * math.cos(tyaw)
+        y = ty - cfg.chair_back * math.sin(tyaw)
+        pose = (x, y, pelvis_z, tyaw)
+        b.key(cfg.chair_step_time, (x, y, cfg.pelvis_height, tyaw), CARRY)  # step back
+        b.key(cfg.sit_time, pose, activity_cycle("sit", 0.0, True))
     else:
         pose = (tx, ty, cfg.pelvis_height, tyaw)
     n_cycles = max(1, int(round(cfg.activity_time / cfg.activity_period)))
     steps = 4
     for _cycle in range(n_cycles):
         for k in range(1, steps + 1):
-            q = _activity_cycle(motion, k / steps, seated)
+            q = activity_cycle(motion, k / steps, seated)
             z = pose[2] if seated else _squat_height(q, cfg)
             b.key(cfg.activity_period / steps, (pose[0], pose[1], z, pose[3]), q)
-    if seated:
-        b.key(cfg.sit_time, (tx, ty, cfg.pelvis_height, tyaw), CARRY)
+    if seated and seat:  # stand up facing out, then turn back to the receptacle
+        b.key(cfg.sit_time, (tx, ty, cfg.pelvis_height, pose[3]), CARRY)
+        b.turn_to(tyaw, CARRY)
+    elif seated:  # stand up from the chair, step up to the table
+        b.key(cfg.sit_time, (pose[0], pose[1], cfg.pelvis_height, tyaw), CARRY)
+        b.key(cfg.chair_step_time, (tx, ty, cfg.pelvis_height, tyaw), CARRY)
     else:
         b.key(0.3, (tx, ty, cfg.pelvis_height, tyaw), CARRY)
 

@@ -13,7 +13,7 @@ from pathlib import Path
 
 PACKAGES = ("pact_drake", "planners", "human", "reasoning", "models")
 ROOT_MODULES = ("world", "embedding", "catalog", "scene_rules", "seeding", "scenario",
-                "scene_builder", "clips", "fetch")
+                "scene_builder", "clips", "fetch", "nav_grid")
 LAYERS = ("sim", "logs", "run", "cli")
 # importlib uses that keep optional dependencies optional or read package metadata.
 IMPORTLIB_ALLOWED = {"reasoning.backends.gguf", "pact_drake.logs.mcap_log"}
@@ -83,7 +83,7 @@ ALLOWED = {
     "models": {"models"},
     "main": {"cli"},
 }
-VOCABULARY = {"pact_drake.world", "pact_drake.embedding"}
+VOCABULARY = {"pact_drake.world", "pact_drake.embedding", "pact_drake.nav_grid"}
 
 
 def _existing(module: str, known: dict[str, Path]) -> str:

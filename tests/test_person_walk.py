@@ -1,0 +1,159 @@
+"""The simulated person walks around furniture and walls (issue 17, item 5).
+
+Unit tests of the navigation grid (pure numpy), then Drake: a real generated person's
+day of clips played through the station's HumanAnimator, the humanoid's collision
+geometry checked against every furniture and wall box (tests/person_probe.py). While
+walking (every walk and turn between the pick, place and activity), no penetration is
+deeper than 1 cm; the old straight-line walk (``plan_walks=False``) does penetrate.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from human.motion import MotionConfig, clip_for_task, walk_path
+from pact_drake.catalog import load_object_kinds, load_scene
+from pact_drake.nav_grid import NavGrid, path_length, scene_boxes
+from pact_drake.world import Box, Task
+from tests.fixtures.person import KINDS, small_catalog
+
+SCENES = ("apartment", "cottage", "family_house", "loft", "townhouse")
+MAX_DEPTH = 0.01
+
+
+def _wall_with_gap() -> list[Box]:
+    """A wall along x = 2 from y = 0 to 4 with a 1 m gap at y 1.5..2.5."""
+    return [Box((2.0, 0.75, 1.0), (0.1, 1.5, 2.0)), Box((2.0, 3.25, 1.0), (0.1, 1.5, 2.0))]
+
+
+def test_grid_marks_inflated_boxes_and_bounds():
+    grid = NavGrid.from_boxes([Box((1.0, 1.0, 0.5), (0.4, 0.2, 1.0))], ((0, 0), (2, 2)), 0.3)
+    assert not grid.is_free((1.0, 1.0)) and not grid.is_free((1.0, 1.35))  # 0.25 from the face
+    assert grid.is_free((1.0, 1.45)) and grid.is_free((0.2, 0.2))
+    assert not grid.is_free((2.5, 1.0)), "outside the bounds counts as occupied"
+    yawed = NavGrid.from_boxes([Box((1.0, 1.0, 0.5), (1.0, 0.1, 1.0), yaw=math.pi / 2)],
+                               ((0, 0), (2, 2)), 0.1)
+    assert not yawed.is_free((1.0, 1.45)) and yawed.is_free((1.45, 1.0))
+    with pytest.raises(ValueError, match="radius"):
+        NavGrid.from_boxes([], ((0, 0), (1, 1)), -1.0)
+
+
+def test_astar_goes_through_the_gap_and_smoothing_keeps_clear():
+    grid = NavGrid.from_boxes(_wall_with_gap(), ((0, 0), (4, 4)), 0.3)
+    path = grid.plan((0.5, 3.5), (3.5, 3.5))
+    assert path is not None and path[0] == (0.5, 3.5) and path[-1] == (3.5, 3.5)
+    assert any(abs(x - 2.0) < 0.3 and 1.5 < y < 2.5 for x, y in path), "passes the gap"
+    for a, b in zip(path, path[1:], strict=False):
+        assert grid.segment_free(a, b, slack=0.5 * grid.resolution)
+    assert len(path) <= 4, "line-of-sight smoothing leaves the corners only"
+    assert path_length(path) < 1.2 * (math.dist((0.5, 3.5), (2.0, 2.0)) * 2)
+    assert grid.plan((0.5, 3.5), (3.5, 3.5)) == path, "deterministic"
+    assert grid.plan((0.5, 0.5), (0.5, 3.0)) == [(0.5, 0.5), (0.5, 3.0)], "line of sight"
+
+
+def test_no_path_through_a_closed_wall_or_a_gap_too_narrow():
+    closed = [Box((2.0, 2.0, 1.0), (0.1, 4.0, 2.0))]
+    assert NavGrid.from_boxes(closed, ((0, 0), (4, 4)), 0.3).plan((0.5, 2), (3.5, 2)) is None
+    narrow = NavGrid.from_boxes(_wall_with_gap(), ((0, 0), (4, 4)), 0.55)
+    assert narrow.plan((0.5, 3.5), (3.5, 3.5)) is None
+    grid = NavGrid.from_boxes(_wall_with_gap(), ((0, 0), (4, 4)), 0.3)
+    assert grid.astar(grid.cell((2.0, 0.5)), grid.cell((3.5, 3.5))) is None, "start occupied"
+
+
+def test_plan_steps_out_of_a_tight_start_and_into_a_tight_goal():
+    grid = NavGrid.from_boxes(_wall_with_gap(), ((0, 0), (4, 4)), 0.3)
+    start, goal = (1.8, 0.5), (2.2, 3.6)  # both 0.15 m from the wall
+    assert not grid.is_free(start) and not grid.is_free(goal)
+    path = grid.plan(start, goal)
+    assert path is not None and path[0] == start and path[-1] == goal
+    assert math.dist(path[0], path[1]) <= 0.6 and math.dist(path[-2], path[-1]) <= 0.6
+    assert grid.nearest_free((2.0, 0.5), 0.1) is None
+
+
+def test_scene_boxes_leave_out_what_a_person_cannot_hit():
+    catalog = load_scene("apartment")
+    boxes = scene_boxes(catalog)
+    assert len(boxes) <= len(catalog.walls) + sum(len(f.boxes) for f in catalog.furniture)
+    assert all(b.center[2] - b.size[2] / 2 < 2.0 for b in boxes)
+    assert scene_boxes(catalog, max_height=0.0) == []
+
+
+def test_walks_in_the_small_scene_keep_the_footprint_clear():
+    catalog, cfg = small_catalog(), MotionConfig()
+    task = Task("pick_place", "mug to table", "mug_1", "mug", "drinkware", "table", "counter_a")
+    clip = clip_for_task(task, catalog, KINDS, catalog.person_start, seed=0)
+    grid = NavGrid.for_scene(catalog, cfg.body_radius)
+    for x, y, z, _ in clip.pelvis:
+        if z >= cfg.pelvis_height - 0.02:  # standing or walking
+            assert grid.clearance([(x, y)])[0] >= cfg.body_radius - 0.03, (x, y)
+    path = walk_path(catalog, (1.0, 1.2), (7.5, 3.0), cfg)
+    straight = MotionConfig(plan_walks=False)
+    assert walk_path(catalog, (1.0, 1.2), (7.5, 3.0), straight) == [(1.0, 1.2), (7.5, 3.0)]
+    assert path_length(path) >= math.dist((1.0, 1.2), (7.5, 3.0)) - 1e-9
+
+
+# ---- Drake: the humanoid's own geometry ------------------------------------------------
+
+def _walk_depths(scene: str, profile: str, config: MotionConfig | None = None
+                 ) -> tuple[float, float]:
+    """(deepest penetration while walking, deepest overall) over a day of ``profile``."""
+    from tests.person_probe import PersonProbe, day_clips
+
+    kinds = load_object_kinds()
+    catalog = load_scene(scene)
+    probe = PersonProbe(catalog, kinds)
+    walking, overall = 0.0, 0.0
+    for clip in day_clips(catalog, kinds, profile, seed=0, config=config):
+        hits = probe.depths(clip)
+        walking = max([walking] + [h.depth for h in hits if h.walking])
+        overall = max([overall] + [h.depth for h in hits])
+    return walking, overall
+
+
+def test_walks_clear_furniture_and_the_straight_walk_does_not():
+    """A real person's day in the apartment: planned walks stay clear; the old straight
+    lines (same tasks, same code path) walk through walls and furniture."""
+    walking, _ = _walk_depths("apartment", "person_01")
+    assert walking <= MAX_DEPTH
+    straight, _ = _walk_depths("apartment", "person_01", MotionConfig(plan_walks=False))
+    assert straight > 0.1, "positive control: a straight walk must cross furniture"
+
+
+def test_the_probe_sees_a_person_inside_a_box():
+    """The probe itself: a person standing inside the kitchen counter is reported."""
+    from pact_drake.world import MotionClip
+    from tests.person_probe import PersonProbe
+
+    catalog = load_scene("apartment")
+    probe = PersonProbe(catalog, load_object_kinds())
+    counter = next(f for f in catalog.furniture if f.id == "kitchen_counter").boxes[0]
+    pose = (counter.center[0], counter.center[1] + 0.3, 0.93, 0.0)
+    still = MotionClip("stand", (0.0, 1.0), (pose, pose), ((0.0,) * 14, (0.0,) * 14))
+    hit = probe.deepest(still)
+    assert hit is not None and hit.depth > 0.05 and "kitchen_counter" in hit.scene
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("scene", SCENES)
+def test_a_day_of_walks_in_every_scene_stays_clear(scene):
+    walking, _ = _walk_depths(scene, "person_01")
+    assert walking <= MAX_DEPTH, f"{scene}: the person walked {walking:.3f} m into furniture"
+
+
+def test_grid_is_pure_numpy():
+    import ast
+    from pathlib import Path
+
+    import pact_drake.nav_grid as module
+
+    tree = ast.parse(Path(module.__file__).read_text())
+    names = {a.name.split(".")[0] for n in ast.walk(tree) if isinstance(n, ast.Import)
+             for a in n.names}
+    names |= {n.module.split(".")[0] for n in ast.walk(tree)
+              if isinstance(n, ast.ImportFrom) and n.module}
+    assert names <= {"__future__", "heapq", "math", "collections", "dataclasses", "numpy",
+                     "pact_drake"}
+    assert np.all(np.isfinite(NavGrid.for_scene(small_catalog(), 0.3).clearance([(1, 1)])))
