@@ -226,12 +226,12 @@ class RecordingExecutor(AssistanceExecutor):
         super().__init__(*args, **kwargs)
         self.tracked: list[tuple[str, np.ndarray, np.ndarray]] = []  # (goal, q, v) rows
 
-    def _move(self, trajectory):
+    def _move(self, trajectory, carry=None):
         m = self.model
         q0 = trajectory.value(trajectory.start_time()).ravel()
         q1 = trajectory.value(trajectory.end_time()).ravel()
         if self.fidelity != "physics" or np.max(np.abs(q1[m.base] - q0[m.base])) < 1e-6:
-            return super()._move(trajectory)
+            return super()._move(trajectory, carry)
         st = self.station
         st.command_trajectory(trajectory)
         end = st.context.get_time() + trajectory.end_time() - trajectory.start_time() + 0.05
