@@ -140,7 +140,7 @@ def standoff_pose(
 
     The middle of the free side nearest ``from_xy``; where no middle is free for the
     footprint, a free spot slid along a side (nearest the middle); then the same for
-    the bare body (``body_radius``); else the nearest middle."""
+    the bare body (``body_radius``); else the spot with the most clearance."""
     grids = ([nav_grid(catalog, cfg), nav_grid(catalog, cfg, cfg.body_radius)]
              if catalog.rooms else [])
     options = []
@@ -160,12 +160,13 @@ def standoff_pose(
                 in_room = True
             tier = next((k for k, g in enumerate(grids) if g.is_free(xy)), len(grids))
             if not in_room:
-                tier = len(grids)
-            if tier == len(grids) and slide != 0.0:
-                continue
+                tier = len(grids) + 1
             dist = math.hypot(xy[0] - from_xy[0], xy[1] - from_xy[1])
-            rank = 2 * tier + (slide != 0.0)
-            options.append((rank, abs(slide), dist, (xy[0], xy[1], _wrap(normal))))
+            if tier >= len(grids):  # nowhere free: as much room as there is
+                rank, key = 2 * tier, -float(grids[0].clearance([xy])[0]) if grids else 0.0
+            else:
+                rank, key = 2 * tier + (slide != 0.0), abs(slide)
+            options.append((rank, key, dist, (xy[0], xy[1], _wrap(normal))))
     options.sort(key=lambda o: o[:3])
     return options[0][3]
 
@@ -414,27 +415,29 @@ def _reach(b: _ClipBuilder, target: Vec3, cfg: MotionConfig) -> tuple:
 
 
 def _retract(b: _ClipBuilder, pelvis: tuple, q: tuple[float, ...], end: tuple[float, ...],
-             cfg: MotionConfig) -> None:
-    """Draw the hand back up (tucked) and stand up into ``end``."""
-    x, y, _, yaw = pelvis
+             cfg: MotionConfig, stand: tuple) -> None:
+    """Draw the hand back up (tucked) and stand up into ``end`` where the reach began
+    (``stand``: the pelvis pose before it; a squat moved the hips back)."""
     b.key(0.5 * cfg.retract_time, pelvis, _tucked(q))
-    b.key(0.5 * cfg.retract_time, (x, y, cfg.pelvis_height, yaw), end)
+    b.key(0.5 * cfg.retract_time, (stand[0], stand[1], cfg.pelvis_height, stand[3]), end)
 
 
 def _pick(b: _ClipBuilder, target: Vec3, cfg: MotionConfig) -> float:
     """Reach to ``target`` and grasp; returns the grasp time. Ends in CARRY."""
+    stand = b.pose
     pelvis, q = _reach(b, target, cfg)
     b.key(cfg.grasp_time, pelvis, q)
     grasp = b.t
-    _retract(b, pelvis, q, CARRY, cfg)
+    _retract(b, pelvis, q, CARRY, cfg, stand)
     return grasp
 
 
 def _place(b: _ClipBuilder, target: Vec3, cfg: MotionConfig) -> float:
+    stand = b.pose
     pelvis, q = _reach(b, target, cfg)
     release = b.t
     b.key(cfg.grasp_time, pelvis, q)
-    _retract(b, pelvis, q, STAND, cfg)
+    _retract(b, pelvis, q, STAND, cfg, stand)
     return release
 
 
