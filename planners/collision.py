@@ -1,21 +1,24 @@
 """Collision checking for the Fetch in a household scene (Drake SceneGraph).
 
 ``PlanningWorld`` owns a planning-only ``RobotDiagram``: the Fetch (the only
-moving model) and the scene's floor, walls and furniture, all anchored on the
-world body. Everything else is a checker-added collision shape
-(``CollisionChecker.AddCollisionShapeToBody``), one geometry group each:
+moving model) and the scene's floor, walls and furniture, anchored on the
+world body. Everything else is anchored or Fetch geometry registered once and
+moved by ``SceneGraph.ChangeShape`` in every checker context (about 1 ms; a
+checker-added shape costs 17 ms to add):
 
-* each free object at its current pose, on the world body (anchored: it costs
-  nothing per check; moving it replaces its shape);
-* the person, at their current configuration: the humanoid's collision
-  shapes on the world body, grown by ``person_clearance_m`` less the padding,
-  so every plan keeps that clearance from the person's body;
-* the object in the gripper, on the gripper link, only while it is held.
+* one geometry per free object, on the world body, at the object's current
+  pose (far away while hidden: held, or removed for an approach);
+* the person's collision shapes, on the world body, at the person's current
+  configuration, grown by ``person_clearance_m`` less the padding, so every
+  plan keeps that clearance from the person's body;
+* one geometry on the gripper link that takes the held object's shape and
+  pose while something is held (a tiny sphere far from the hand otherwise);
+  it is filtered against the hand's own links.
 
-A check therefore computes the Fetch's own kinematics and moves its own ~15
-geometries; nothing parked or far away is posed or queried. A
-``SceneGraphCollisionChecker`` checks the Fetch against the rest with
-``padding_m``.
+A check therefore moves only the Fetch's own ~15 geometries and the held one;
+nothing parked is posed, and anchored geometry far away costs nothing in the
+broadphase. A ``SceneGraphCollisionChecker`` checks the Fetch against the
+rest with ``padding_m``.
 
 Configurations handed to ``is_free`` are the Fetch's own positions (the
 order of ``models/fetch/fetch.yaml``), which are the planning plant's
@@ -31,10 +34,19 @@ from dataclasses import dataclass
 
 import numpy as np
 from pydrake.common import Parallelism
-from pydrake.geometry import Box, Capsule, Cylinder, Ellipsoid, Shape, Sphere
+from pydrake.geometry import (
+    Box,
+    Capsule,
+    CollisionFilterDeclaration,
+    Cylinder,
+    Ellipsoid,
+    GeometrySet,
+    Shape,
+    Sphere,
+)
 from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.multibody.parsing import Parser
-from pydrake.multibody.plant import AddMultibodyPlantSceneGraph, MultibodyPlant
+from pydrake.multibody.plant import AddMultibodyPlantSceneGraph, CoulombFriction, MultibodyPlant
 from pydrake.multibody.tree import ModelInstanceIndex
 from pydrake.planning import RobotDiagramBuilder, SceneGraphCollisionChecker
 from pydrake.systems.framework import DiagramBuilder
@@ -51,8 +63,17 @@ GRIPPER_BODY = "gripper_link"
 GRASP_FRAME = "grasp_frame"
 _FAR_AWAY = RigidTransform([1000.0, 1000.0, -1000.0])
 _OUT_OF_WORLD_M = 100.0  # an object posed farther than this from the origin has no shape
-HELD_GROUP = "held"
-PERSON_GROUP = "person"
+HAND_BODIES = (
+    "gripper_link",
+    "l_gripper_finger_link",
+    "r_gripper_finger_link",
+    "wrist_roll_link",
+    "wrist_flex_link",
+)
+OBJECT_PREFIX = "planning/object/"
+PERSON_PREFIX = "planning/person/"
+HELD_NAME = "planning/held"
+_EMPTY_HAND = (Sphere(0.001), RigidTransform([0.0, 0.0, 1000.0]))  # the held slot, unused
 
 
 @dataclass
@@ -120,8 +141,9 @@ class PersonShapes:
         ]
 
 
-def _object_group(object_id: str) -> str:
-    return f"object:{object_id}"
+def _parked(k: int) -> RigidTransform:
+    """A spot far outside every scene for unused anchored geometry ``k``."""
+    return RigidTransform([1000.0 + 2.0 * k, 1000.0, -1000.0])
 
 
 class PlanningWorld:
@@ -157,10 +179,47 @@ class PlanningWorld:
         parser.SetAutoRenaming(True)
         parser.AddModels(str(model_path("fetch", "fetch.urdf")))
         add_scene(plant, catalog, kinds, with_objects=False)
+        world = plant.world_body()
+        # Every object starts where the catalog rests it.
+        self._poses: dict[str, RigidTransform] = {}
+        self._object_geometry: dict[str, tuple[object, Shape]] = {}
+        for obj in catalog.objects:
+            p_WO, yaw = resting_pose(catalog, kinds, obj.id)
+            X_WO = RigidTransform(RotationMatrix.MakeZRotation(yaw), p_WO)
+            shape = object_shape(kinds[obj.kind])
+            gid = plant.RegisterCollisionGeometry(world, X_WO, shape, OBJECT_PREFIX + obj.id,
+                                                  CoulombFriction())
+            self._poses[obj.id] = X_WO
+            self._object_geometry[obj.id] = (gid, shape)
+        self._person = PersonShapes() if with_human else None
+        margin = max(0.0, config.person_clearance_m - config.padding_m)
+        self._person_geometry: list[tuple[object, Shape]] = []
+        for k, (link, _body, _X, shape) in enumerate(self._person.shapes if self._person else []):
+            big = grown(shape, margin)
+            gid = plant.RegisterCollisionGeometry(world, _parked(k), big,
+                                                  f"{PERSON_PREFIX}{link}/{k}", CoulombFriction())
+            self._person_geometry.append((gid, big))
+        self._person_q: np.ndarray | None = None
+        fetch = plant.GetModelInstanceByName(FETCH_INSTANCE)
+        gripper = plant.GetBodyByName(GRIPPER_BODY, fetch)
+        self._held_geometry = plant.RegisterCollisionGeometry(
+            gripper, _EMPTY_HAND[1], _EMPTY_HAND[0], HELD_NAME, CoulombFriction())
         plant.Finalize()
+        # The held slot is filtered against the hand, and against everything the
+        # gripper's own geometry is filtered against (the checker needs a body's
+        # geometries filtered alike).
+        inspector = builder.scene_graph().model_inspector()
+        own = [g for g in plant.GetCollisionGeometriesForBody(gripper) if g != self._held_geometry]
+        hand = [g for name in HAND_BODIES
+                for g in plant.GetCollisionGeometriesForBody(plant.GetBodyByName(name, fetch))]
+        robot = [g for b in plant.GetBodyIndices(fetch)
+                 for g in plant.GetCollisionGeometriesForBody(plant.get_body(b))]
+        alike = [g for g in robot if own and inspector.CollisionFiltered(own[0], g)]
+        self._held_filtered = sorted(set(hand + alike))
+        builder.scene_graph().collision_filter_manager().Apply(self._held_filter())
         self.diagram = builder.Build()
         self.plant: MultibodyPlant = self.diagram.plant()
-        self.fetch: ModelInstanceIndex = self.plant.GetModelInstanceByName(FETCH_INSTANCE)
+        self.fetch: ModelInstanceIndex = fetch
         joints = [self.plant.get_joint(j) for j in self.plant.GetJointIndices(self.fetch)]
         self._fetch_joints = [j for j in joints if j.num_positions() == 1]
         self.checker = SceneGraphCollisionChecker(
@@ -172,41 +231,52 @@ class PlanningWorld:
         )
         self.gripper_body = self.plant.GetBodyByName(GRIPPER_BODY, self.fetch)
         self.grasp_frame = self.plant.GetFrameByName(GRASP_FRAME, self.fetch)
-        self._world_body = self.plant.world_body()
+        self._source_id = self.plant.get_source_id()
         self._parallelism = Parallelism(max(1, int(config.collision_threads)))
         self._model_context = self.checker.MakeStandaloneModelContext()
         self._plant_context = self._model_context.plant_context()
         self.q_full = self.plant.GetPositions(self._plant_context).copy()
         self.fetch_slice = np.array([j.position_start() for j in self._fetch_joints], dtype=int)
-        self._person = PersonShapes() if with_human else None
-        self._person_margin = max(0.0, config.person_clearance_m - config.padding_m)
-        # Every object starts where the catalog rests it.
-        self._poses: dict[str, RigidTransform] = {}
-        self._shapes: dict[str, tuple[str, RigidTransform]] = {}  # label -> (body, X)
-        for obj in catalog.objects:
-            p_WO, yaw = resting_pose(catalog, kinds, obj.id)
-            self._poses[obj.id] = RigidTransform(RotationMatrix.MakeZRotation(yaw), p_WO)
         self._hidden: set[str] = set()
-        for object_id in self._poses:
-            self._place(object_id)
         self.held: Held | None = None
         self.num_checks = 0
         self.check_time_s = 0.0
 
     # ---------------------------------------------------------------- shapes
 
+    def _change(self, geometry_id, shape: Shape, X_FG: RigidTransform) -> None:
+        """Give a registered geometry a shape and pose (in its frame) in every context."""
+        source = self._source_id
+
+        def change(model, context) -> None:
+            model.scene_graph().ChangeShape(context.scene_graph_context(), source, geometry_id,
+                                            shape, X_FG)
+
+        self.checker.PerformOperationAgainstAllModelContexts(change)
+
+    def _held_filter(self) -> CollisionFilterDeclaration:
+        return CollisionFilterDeclaration().ExcludeBetween(
+            GeometrySet([self._held_geometry]), GeometrySet(self._held_filtered))
+
+    def _change_held(self, shape: Shape, X_GripperO: RigidTransform) -> None:
+        """Reshape the held slot; ChangeShape drops a geometry's filters, so they are
+        declared again in every context."""
+        self._change(self._held_geometry, shape, X_GripperO)
+        declaration = self._held_filter()
+
+        def refilter(model, context) -> None:
+            model.scene_graph().collision_filter_manager(
+                context.scene_graph_context()).Apply(declaration)
+
+        self.checker.PerformOperationAgainstAllModelContexts(refilter)
+
     def _place(self, object_id: str) -> None:
-        """Give ``object_id`` its shape at its pose (none while hidden or out of the world)."""
-        group = _object_group(object_id)
-        if group in self._shapes:
-            self.checker.RemoveAllAddedCollisionShapes(group)
-            del self._shapes[group]
+        """Put ``object_id``'s geometry at its pose (far away while hidden)."""
+        gid, shape = self._object_geometry[object_id]
         X_WO = self._poses[object_id]
         if object_id in self._hidden or np.linalg.norm(X_WO.translation()) > _OUT_OF_WORLD_M:
-            return
-        kind = self.kinds[self.catalog.object(object_id).kind]
-        self.checker.AddCollisionShapeToBody(group, self._world_body, object_shape(kind), X_WO)
-        self._shapes[group] = (object_id, X_WO)
+            X_WO = _parked(len(self._person_geometry) + list(self._poses).index(object_id))
+        self._change(gid, shape, X_WO)
 
     # ---------------------------------------------------------------- state
 
@@ -261,18 +331,14 @@ class PlanningWorld:
         ).multiply(X_GO)
         self._hidden.add(object_id)
         self._place(object_id)
-        self.checker.AddCollisionShapeToBody(
-            HELD_GROUP, self.gripper_body, object_shape(kind), X_GripperO
-        )
-        self._shapes[HELD_GROUP] = (f"held:{object_id}", X_GripperO)
+        self._change_held(object_shape(kind), X_GripperO)
         self.held = Held(object_id, kind, X_GO)
 
     def detach(self, X_WO: RigidTransform) -> None:
         """Release the held object at ``X_WO``."""
         if self.held is None:
             return
-        self.checker.RemoveAllAddedCollisionShapes(HELD_GROUP)
-        del self._shapes[HELD_GROUP]
+        self._change_held(*_EMPTY_HAND)
         object_id = self.held.object_id
         self.held = None
         self._hidden.discard(object_id)
@@ -305,13 +371,13 @@ class PlanningWorld:
         """Put the person's shapes (grown by the clearance) at ``q_person``."""
         if self._person is None:
             return
-        self.checker.RemoveAllAddedCollisionShapes(PERSON_GROUP)
-        self._shapes = {k: v for k, v in self._shapes.items() if not k.startswith("person/")}
-        for link, X_WG, shape in self._person.poses(q_person):
-            self.checker.AddCollisionShapeToBody(
-                PERSON_GROUP, self._world_body, grown(shape, self._person_margin), X_WG
-            )
-            self._shapes[f"person/{link}/{len(self._shapes)}"] = (f"person:{link}", X_WG)
+        q_person = np.asarray(q_person, float)
+        if self._person_q is not None and np.array_equal(q_person, self._person_q):
+            return
+        self._person_q = q_person.copy()
+        for (gid, shape), (_link, X_WG, _) in zip(self._person_geometry,
+                                                   self._person.poses(q_person), strict=True):
+            self._change(gid, shape, X_WG)
 
     # ---------------------------------------------------------------- queries
 
@@ -373,15 +439,15 @@ class PlanningWorld:
         return valid
 
     def _label(self, inspector, geometry_id) -> str:
-        """A body name, or the label of a checker-added shape (object id, held:, person:)."""
-        body = self.plant.GetBodyFromFrameId(inspector.GetFrameId(geometry_id))
-        if not inspector.GetName(geometry_id).startswith("Added collision geometry"):
-            return body.name()
-        X = inspector.GetPoseInFrame(geometry_id)
-        for label, X_added in self._shapes.values():
-            if X.IsNearlyEqualTo(X_added, 1e-9):
-                return label
-        return body.name()
+        """A body name ("world" for furniture), an object id, "held:<id>" or "person:<link>"."""
+        name = inspector.GetName(geometry_id)  # the plant may scope it ("<model>::<name>")
+        if OBJECT_PREFIX in name:
+            return name.split(OBJECT_PREFIX, 1)[1]
+        if PERSON_PREFIX in name:
+            return "person:" + name.split(PERSON_PREFIX, 1)[1].split("/")[0]
+        if name.endswith(HELD_NAME) and self.held is not None:
+            return f"held:{self.held.object_id}"
+        return self.plant.GetBodyFromFrameId(inspector.GetFrameId(geometry_id)).name()
 
     def colliding_pairs(self, q_fetch: np.ndarray, margin: float = 0.0) -> list[tuple[str, str]]:
         """Names of the pairs closer than ``margin`` (for error messages and tests): a
