@@ -111,8 +111,11 @@ def test_physics_and_kinematic_agree(physics_results, kinematic_results):
 def test_unreachable_goals_fail_with_reason_and_robot_stays_safe():
     executor, outcomes = _run("apartment", "kinematic", UNREACHABLE)
     reasons = {g.goal.object_id: g.reason for g in outcomes}
-    assert reasons["old_teddy_bear"] == "unreachable"
-    assert reasons["model_car"] in ("no_ik", "unreachable")
+    # Both are declined by the feasibility check before anything moves, with its class
+    # (the wardrobe top is above the arm's reach; the display case is closed).
+    checks = {g.goal.object_id: g.feasibility for g in outcomes}
+    assert reasons == {"old_teddy_bear": "declined", "model_car": "declined"}, reasons
+    assert checks["old_teddy_bear"] == "above_reach" and checks["model_car"] == "closed", checks
     assert not any(g.success for g in outcomes)
     bad = executor.execute_goal(Goal("pick_place", "no_such_object", "dining_table"))
     assert bad.reason == "not_found" and not bad.success
