@@ -28,4 +28,4 @@ def test_expand_reproduces_the_sub_trajectory_exactly():
 
 
 def test_fidelities():
-    assert FIDELITIES == ("physics", "kinematic")
+    assert FIDELITIES == ("physics", "hybrid", "kinematic")
