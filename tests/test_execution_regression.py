@@ -118,7 +118,9 @@ def test_unreachable_goals_fail_with_reason_and_robot_stays_safe():
     assert checks["old_teddy_bear"] == "above_reach" and checks["model_car"] == "closed", checks
     assert not any(g.success for g in outcomes)
     bad = executor.execute_goal(Goal("pick_place", "no_such_object", "dining_table"))
-    assert bad.reason == "not_found" and not bad.success
+    # The feasibility check declines it first, naming the missing object.
+    assert not bad.success and (bad.reason, bad.feasibility) == ("declined", "not_found")
+    assert "no_such_object" in bad.message
     station = executor.station
     executor.world.sync_from(station.plant, station.plant_context())
     assert executor.world.is_free(station.fetch_positions())
