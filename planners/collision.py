@@ -192,14 +192,15 @@ class PlanningWorld:
             self._poses[obj.id] = X_WO
             self._object_geometry[obj.id] = (gid, shape)
         self._person = PersonShapes() if with_human else None
-        margin = max(0.0, config.person_clearance_m - config.padding_m)
+        self._person_margin = max(0.0, config.person_clearance_m - config.padding_m)
+        self.person_margin_m = self._person_margin  # the margin in force now
         self._person_geometry: list[tuple[object, Shape]] = []
         for k, (link, _body, _X, shape) in enumerate(self._person.shapes if self._person else []):
-            big = grown(shape, margin)
-            gid = plant.RegisterCollisionGeometry(world, _parked(k), big,
+            gid = plant.RegisterCollisionGeometry(world, _parked(k),
+                                                  grown(shape, self._person_margin),
                                                   f"{PERSON_PREFIX}{link}/{k}", CoulombFriction())
-            self._person_geometry.append((gid, big))
-        self._person_q: np.ndarray | None = None
+            self._person_geometry.append((gid, shape))
+        self._person_q: tuple[bytes, bytes] | None = None
         fetch = plant.GetModelInstanceByName(FETCH_INSTANCE)
         gripper = plant.GetBodyByName(GRIPPER_BODY, fetch)
         self._held_geometry = plant.RegisterCollisionGeometry(
@@ -368,16 +369,30 @@ class PlanningWorld:
             self.attach(held.object_id, held.X_GO)
 
     def set_person_positions(self, q_person: np.ndarray) -> None:
-        """Put the person's shapes (grown by the clearance) at ``q_person``."""
+        """Put the person's shapes, grown by the clearance, at ``q_person``.
+
+        Where the person already stands closer than the clearance to the Fetch as
+        it is now (the person walked up to it), the margin shrinks (halving, down
+        to none) until the Fetch's current configuration is free of the person,
+        so that the robot can still move away; ``person_margin_m`` says which
+        margin is in force. Call after ``sync_from`` (it reads the Fetch's q).
+        """
         if self._person is None:
             return
         q_person = np.asarray(q_person, float)
-        if self._person_q is not None and np.array_equal(q_person, self._person_q):
+        key = (q_person.tobytes(), self.q_full.tobytes())
+        if self._person_q == key:
             return
-        self._person_q = q_person.copy()
-        for (gid, shape), (_link, X_WG, _) in zip(self._person_geometry,
-                                                   self._person.poses(q_person), strict=True):
-            self._change(gid, shape, X_WG)
+        self._person_q = key
+        poses = self._person.poses(q_person)
+        margin = self._person_margin
+        while True:
+            for (gid, shape), (_link, X_WG, _) in zip(self._person_geometry, poses, strict=True):
+                self._change(gid, grown(shape, margin), X_WG)
+            self.person_margin_m = margin
+            if margin <= 0.0 or not self._touches_person(self.q_full[self.fetch_slice]):
+                return
+            margin = 0.0 if margin < 0.01 else margin / 2
 
     # ---------------------------------------------------------------- queries
 
@@ -448,6 +463,11 @@ class PlanningWorld:
         if name.endswith(HELD_NAME) and self.held is not None:
             return f"held:{self.held.object_id}"
         return self.plant.GetBodyFromFrameId(inspector.GetFrameId(geometry_id)).name()
+
+    def _touches_person(self, q_fetch: np.ndarray) -> bool:
+        """True if the Fetch at ``q_fetch`` is within the padding of the person's shapes."""
+        pairs = self.colliding_pairs(q_fetch, self.config.padding_m)
+        return any(name.startswith("person:") for pair in pairs for name in pair)
 
     def colliding_pairs(self, q_fetch: np.ndarray, margin: float = 0.0) -> list[tuple[str, str]]:
         """Names of the pairs closer than ``margin`` (for error messages and tests): a

@@ -128,3 +128,27 @@ def test_an_exhausted_budget_is_a_clear_timeout():
         _ring(5, _wall, 30)
     with pytest.raises(PlanningTimeout, match=r"0\.01 s cap"):
         _ring(5, lambda q: time.sleep(0.002) or _wall(q), 10**9, time_limit_s=0.01)
+
+
+def test_a_person_inside_the_clearance_shrinks_it_until_the_robot_can_move(world):
+    catalog = world.catalog
+    x0, y0 = catalog.robot_start[:2]
+    q = M.with_base(M.stow, [x0, y0, 0.0])
+    world.set_person_positions(_person_at(x0 + 3.5, y0 + 3.0))
+    far = world.person_margin_m
+    assert far == pytest.approx(CFG.person_clearance_m - CFG.padding_m)
+    tight = PlanningWorld(catalog, world.kinds,
+                          dataclasses.replace(CFG, person_clearance_m=CFG.padding_m))
+    tight.set_person_positions(_person_at(x0 + 1.6, y0))
+    touch = _first_contact(tight, None, (x0, y0), (1.0, 0.0))
+    # The person 5 cm farther than where the bare (padding-only) person is touched:
+    # the robot, where it stands, is inside the full clearance only.
+    person = (x0 + 1.6 - touch + 0.05, y0)
+    world.q_full[world.fetch_slice] = q  # the Fetch stands here (what sync_from sets)
+    world.set_person_positions(_person_at(*person))
+    assert 0.0 <= world.person_margin_m < far
+    assert world.is_free(q), "the robot must be able to move away from the person"
+    assert not world.is_free(M.with_base(M.stow, [x0 + 0.06, y0, 0.0])), \
+        "the person's body still blocks the way towards them"
+    world.set_person_positions(_person_at(x0 + 3.5, y0 + 3.0))
+    assert world.person_margin_m == far
