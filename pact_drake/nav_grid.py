@@ -48,17 +48,25 @@ class Footprints:
         yaw = np.array([b.yaw for b in boxes], float)
         self.cos, self.sin = np.cos(yaw), np.sin(yaw)
 
-    def distance(self, points: np.ndarray) -> np.ndarray:
+    def distance(self, points: np.ndarray, within: float | None = None) -> np.ndarray:
         """Distance (m) from each of ``points`` (N x 2) to the nearest rectangle (0 inside);
-        +inf when there are none."""
+        +inf when there are none. With ``within``, only rectangles that may come that
+        close to the points' bounding box count (farther ones read as +inf)."""
         p = np.asarray(points, float).reshape(-1, 2)
-        if len(self.center) == 0:
+        center, half, cos, sin = self.center, self.half, self.cos, self.sin
+        if within is not None and len(center) and len(p):
+            lo, hi = p.min(axis=0) - within, p.max(axis=0) + within
+            reach = np.hypot(half[:, 0], half[:, 1])
+            near = np.all((center + reach[:, None] >= lo) & (center - reach[:, None] <= hi),
+                          axis=1)
+            center, half, cos, sin = center[near], half[near], cos[near], sin[near]
+        if len(center) == 0:
             return np.full(len(p), np.inf)
-        d = p[:, None, :] - self.center[None, :, :]
-        u = self.cos * d[..., 0] + self.sin * d[..., 1]
-        v = -self.sin * d[..., 0] + self.cos * d[..., 1]
-        du = np.maximum(np.abs(u) - self.half[:, 0], 0.0)
-        dv = np.maximum(np.abs(v) - self.half[:, 1], 0.0)
+        d = p[:, None, :] - center[None, :, :]
+        u = cos * d[..., 0] + sin * d[..., 1]
+        v = -sin * d[..., 0] + cos * d[..., 1]
+        du = np.maximum(np.abs(u) - half[:, 0], 0.0)
+        dv = np.maximum(np.abs(v) - half[:, 1], 0.0)
         return np.hypot(du, dv).min(axis=1)
 
 
@@ -136,7 +144,19 @@ class NavGrid:
         n = max(2, int(math.ceil(math.dist(a, b) / (self.resolution / 4))) + 1)
         s = np.linspace(0.0, 1.0, n)[:, None]
         pts = (1 - s) * np.asarray(a, float) + s * np.asarray(b, float)
-        return bool(np.all(self.clearance(pts) >= self.radius - slack))
+        dist = self.footprints.distance(pts, within=self.radius + self.resolution)
+        return bool(np.all(dist >= self.radius - slack))
+
+    def _cells_free(self, a: Point, b: Point) -> bool:
+        """Whether every grid cell along ``a``-``b`` is free (a cheap first check)."""
+        n = max(2, int(math.ceil(math.dist(a, b) / (self.resolution / 2))) + 1)
+        s = np.linspace(0.0, 1.0, n)[:, None]
+        pts = (1 - s) * np.asarray(a, float) + s * np.asarray(b, float)
+        cells = np.rint((pts - np.asarray(self.origin)) / self.resolution).astype(int)
+        nx, ny = self.free.shape
+        if cells.min() < 0 or cells[:, 0].max() >= nx or cells[:, 1].max() >= ny:
+            return False
+        return bool(self.free[cells[:, 0], cells[:, 1]].all())
 
     def nearest_free(self, xy: Point, max_distance: float = 1.0) -> Point | None:
         """The centre of the free cell nearest ``xy`` within ``max_distance``, or None."""
@@ -210,7 +230,8 @@ class NavGrid:
         slack = 0.5 * self.resolution  # a cell-centre step may graze by up to this much
         while i < len(path) - 1:
             j = len(path) - 1
-            while j > i + 1 and not self.segment_free(path[i], path[j], slack):
+            while j > i + 1 and not (self._cells_free(path[i], path[j])
+                                     and self.segment_free(path[i], path[j], slack)):
                 j -= 1
             out.append(path[j])
             i = j

@@ -48,7 +48,7 @@ def test_astar_goes_through_the_gap_and_smoothing_keeps_clear():
     assert any(abs(x - 2.0) < 0.3 and 1.5 < y < 2.5 for x, y in path), "passes the gap"
     for a, b in zip(path, path[1:], strict=False):
         assert grid.segment_free(a, b, slack=0.5 * grid.resolution)
-    assert len(path) <= 4, "line-of-sight smoothing leaves the corners only"
+    assert len(path) <= 5, "line-of-sight smoothing leaves a few corners of ~60 cells"
     assert path_length(path) < 1.2 * (math.dist((0.5, 3.5), (2.0, 2.0)) * 2)
     assert grid.plan((0.5, 3.5), (3.5, 3.5)) == path, "deterministic"
     assert grid.plan((0.5, 0.5), (0.5, 3.0)) == [(0.5, 0.5), (0.5, 3.0)], "line of sight"
