@@ -28,7 +28,6 @@ from dataclasses import dataclass
 
 import numpy as np
 import ompl.base as ob
-import ompl.geometric as og
 
 from pact_drake.fetch import FetchSpec, load_fetch_spec
 from planners.collision import PlanningWorld
@@ -41,9 +40,10 @@ from planners.ompl_util import (
     PlanningTimeout,
     all_valid,
     plan_path,
-    planner_class,
     problem_seed,
     seed_ompl,
+    simplify_cheaply,
+    solve_states,
 )
 from planners.retime import RetimeError, RetimeResult, sample_trajectory
 
@@ -305,26 +305,9 @@ def plan_planar_route(lower: np.ndarray, upper: np.ndarray, start: np.ndarray,
     validator = _LegValidator(si, leg_ok)
     si.setMotionValidator(validator)
     si.setup()
-    s0 = si.allocState()
-    s0[0:2] = [float(start[0]), float(start[1])]
-    g = si.allocState()
-    g[0:2] = [float(goal[0]), float(goal[1])]
-    target = ob.GoalStates(si)
-    target.addState(g)
-    pdef = ob.ProblemDefinition(si)
-    pdef.addStartState(s0)
-    pdef.setGoal(target)
-    algo = planner_class(planner)(si)
-    algo.setProblemDefinition(pdef)
-    algo.setup()
-    status = algo.solve(budget.condition())
-    if str(status) != "Exact solution":
-        raise PlanningTimeout(f"{name}/heading", budget.time_limit_s, str(status), budget.limit())
-    path = pdef.getSolutionPath()
-    simplifier = og.PathSimplifier(si)
-    for _ in range(2):
-        simplifier.reduceVertices(path)
-        simplifier.partialShortcutPath(path)
+    path = solve_states(si, 2, np.asarray(start, float), [np.asarray(goal, float)], planner,
+                        budget, f"{name}/heading")
+    simplify_cheaply(si, path)
     out = np.array([[path.getState(k)[i] for i in range(2)] for k in range(path.getStateCount())])
     out[0], out[-1] = start, goal
     return out

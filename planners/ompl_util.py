@@ -210,6 +210,37 @@ class CheckBudget:
         return f"{self.budget} collision checks"
 
 
+def solve_states(si, dim: int, start: np.ndarray, goals: Sequence[np.ndarray], planner: str,
+                 budget: CheckBudget, name: str):
+    """Solve from ``start`` to any of ``goals`` in ``si`` with the named OMPL planner,
+    ended by ``budget``; returns OMPL's solution path (raises PlanningTimeout)."""
+    s0 = si.allocState()
+    s0[0:dim] = [float(x) for x in start[:dim]]
+    goal = ob.GoalStates(si)
+    for g in goals:
+        gs = si.allocState()
+        gs[0:dim] = [float(x) for x in g[:dim]]
+        goal.addState(gs)
+    pdef = ob.ProblemDefinition(si)
+    pdef.addStartState(s0)
+    pdef.setGoal(goal)
+    algo = planner_class(planner)(si)
+    algo.setProblemDefinition(pdef)
+    algo.setup()
+    status = algo.solve(budget.condition())
+    if str(status) != "Exact solution":
+        raise PlanningTimeout(name, budget.time_limit_s, str(status), budget.limit())
+    return pdef.getSolutionPath()
+
+
+def simplify_cheaply(si, path) -> None:
+    """Two rounds of OMPL's vertex reduction and partial shortcuts, in place."""
+    simplifier = og.PathSimplifier(si)
+    for _ in range(2):
+        simplifier.reduceVertices(path)
+        simplifier.partialShortcutPath(path)
+
+
 def _solve_once(
     lower, upper, is_valid, start, goals, planner, time_limit_s, edge_step, seed, name, simplify,
     check_budget=None,
@@ -241,32 +272,13 @@ def _solve_once(
         si.setMotionValidator(validator)
     si.setup()
 
-    s0 = si.allocState()
-    s0[0:dim] = start.tolist()
-    goal = ob.GoalStates(si)
-    for g in goals:
-        gs = si.allocState()
-        gs[0:dim] = g.tolist()
-        goal.addState(gs)
-    pdef = ob.ProblemDefinition(si)
-    pdef.addStartState(s0)
-    pdef.setGoal(goal)
-    algo = planner_class(planner)(si)
-    algo.setProblemDefinition(pdef)
-    algo.setup()
-    status = algo.solve(counter.condition())
-    if str(status) != "Exact solution":
-        raise PlanningTimeout(name, time_limit_s, str(status), counter.limit())
-    path = pdef.getSolutionPath()
+    path = solve_states(si, dim, start, goals, planner, counter, name)
     if simplify:
         # A couple of OMPL's cheap passes (vertex reduction, shortcuts between points
         # inside edges), then a greedy vertex shortcut below; simplifyMax (B-spline
         # smoothing until nothing improves) costs several times the checks of the
         # solve itself and gave no shorter paths here.
-        simplifier = og.PathSimplifier(si)
-        for _ in range(2):
-            simplifier.reduceVertices(path)
-            simplifier.partialShortcutPath(path)
+        simplify_cheaply(si, path)
     out = np.array([[path.getState(k)[i] for i in range(dim)] for k in range(path.getStateCount())])
     out[0] = start
     # Snap the last row exactly onto the goal it reached.
