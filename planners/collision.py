@@ -194,6 +194,7 @@ class PlanningWorld:
         self._person = PersonShapes() if with_human else None
         self._person_margin = max(0.0, config.person_clearance_m - config.padding_m)
         self.person_margin_m = self._person_margin  # the margin in force now
+        self.person_left_out: list[str] = []  # person links touching the Fetch, left out
         self._person_geometry: list[tuple[object, Shape]] = []
         for k, (link, _body, _X, shape) in enumerate(self._person.shapes if self._person else []):
             gid = plant.RegisterCollisionGeometry(world, _parked(k),
@@ -375,7 +376,9 @@ class PlanningWorld:
         it is now (the person walked up to it), the margin shrinks (halving, down
         to none) until the Fetch's current configuration is free of the person,
         so that the robot can still move away; ``person_margin_m`` says which
-        margin is in force. Call after ``sync_from`` (it reads the Fetch's q).
+        margin is in force. Links that touch the Fetch even then (the person
+        walked up against it) are left out until the next sync
+        (``person_left_out``). Call after ``sync_from`` (it reads the Fetch's q).
         """
         if self._person is None:
             return
@@ -386,13 +389,30 @@ class PlanningWorld:
         self._person_q = key
         poses = self._person.poses(q_person)
         margin = self._person_margin
+        self.person_left_out = []
         while True:
             for (gid, shape), (_link, X_WG, _) in zip(self._person_geometry, poses, strict=True):
                 self._change(gid, grown(shape, margin), X_WG)
             self.person_margin_m = margin
-            if margin <= 0.0 or not self._touches_person(self.q_full[self.fetch_slice]):
+            if not self._touches_person(self.q_full[self.fetch_slice]):
                 return
+            if margin <= 0.0:
+                break
             margin = 0.0 if margin < 0.01 else margin / 2
+        # The person touches the Fetch where it stands (they walked up against it):
+        # the touching links are left out until the next sync, so it can move away.
+        q_now = self.q_full[self.fetch_slice]
+        for _ in range(len(self._person_geometry)):
+            touching = {name.split(":", 1)[1] for pair in self.colliding_pairs(q_now,
+                                                                              self.config.padding_m)
+                        for name in pair if name.startswith("person:")}
+            if not touching:
+                return
+            for k, ((gid, shape), (link, _X, _)) in enumerate(zip(self._person_geometry, poses,
+                                                                   strict=True)):
+                if link in touching:
+                    self._change(gid, shape, _parked(k))
+                    self.person_left_out.append(link)
 
     # ---------------------------------------------------------------- queries
 

@@ -292,7 +292,9 @@ def plan_goal(
     except PlanningTimeout as exc:
         raise GoalFailure("planning_timeout", str(exc)) from exc
     except InvalidEndpoint as exc:
-        raise GoalFailure("collision", str(exc)) from exc
+        pairs = world.colliding_pairs(np.asarray(q, float), config.padding_m)
+        touching = "; touching: " + ", ".join(f"{a}-{b}" for a, b in pairs[:4]) if pairs else ""
+        raise GoalFailure("collision", f"{exc}{touching}") from exc
     except RetimeError as exc:
         raise GoalFailure("collision", str(exc)) from exc
 

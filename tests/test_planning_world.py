@@ -152,3 +152,14 @@ def test_a_person_inside_the_clearance_shrinks_it_until_the_robot_can_move(world
         "the person's body still blocks the way towards them"
     world.set_person_positions(_person_at(x0 + 3.5, y0 + 3.0))
     assert world.person_margin_m == far
+
+
+def test_a_person_against_the_robot_is_left_out_where_they_touch(world):
+    x0, y0 = world.catalog.robot_start[:2]
+    q = M.with_base(M.stow, [x0, y0, 0.0])
+    world.q_full[world.fetch_slice] = q
+    world.set_person_positions(_person_at(x0 + 0.35, y0))  # legs against the base
+    assert world.person_margin_m == 0.0 and world.person_left_out
+    assert world.is_free(q), "the robot must be able to move away"
+    world.set_person_positions(_person_at(x0 + 3.5, y0 + 3.0))
+    assert world.person_left_out == []
