@@ -273,10 +273,12 @@ def _run_path(tmp_path, collaboration: int, fidelity: str, which: str, steps: in
     seen: dict[str, list] = {"inputs": [], "states": [], "prompts": backend.prompts}
     real_act = episode.robot.act
 
-    def act(observation, catalog, ask, budget, person_label=""):
+    def act(observation, catalog, ask, budget, person_label="", **kwargs):
+        # kwargs: the embodiment's feasibility check (a Goal and the robot's own catalog in,
+        # a verdict out; its inputs are recorded through the goals the robot infers).
         seen["inputs"].append(json.dumps(to_jsonable([observation, catalog, person_label]),
                                          sort_keys=True, default=repr))
-        step = real_act(observation, catalog, ask, budget, person_label)
+        step = real_act(observation, catalog, ask, budget, person_label, **kwargs)
         seen["states"].append(json.dumps(to_jsonable(step.state), sort_keys=True, default=repr))
         return step
 
