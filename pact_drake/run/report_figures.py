@@ -12,9 +12,10 @@ Conventions (what a reader of the paper expects):
 * no figure repeats another: intent accuracy (equal to intent F1 whenever one intent
   is kept per step) stays in the tables only; the pooled figures are drawn only when
   the runs span more than one (type, setting) cell; ASK policy quality is the
-  per-day recall of the intent questions and precision and recall of the task
-  questions against the judge's labels, not a second view of the ASK rate (intent
-  precision would repeat ask impact's intent F1 gain: an answer fixes the intent).
+  per-day recall of the intent and the task questions against the judge's labels,
+  not a second view of the ASK rate (their precision would repeat ask impact's F1
+  gains: a needed question's answer fixes the intent or task, a needless one changes
+  nothing).
 
 Every plotted data line has ``gid="data"`` (reference lines do not), so tests can
 compare what the figures show.

@@ -67,10 +67,11 @@ def grouped(rows: Iterable[dict], key: str, value: str,
 
 
 # Drawn in ask_policy_quality_*.png. Intent ASK precision is computed but not drawn: an
-# answer fixes the intent, so it equals ask_impact's intent F1 gain (every run tried).
-QUALITY_KEYS = ("intent_ask_recall", "task_ask_precision", "task_ask_recall")
+# answer fixes the intent, so it equals ask_impact's intent F1 gain (every run tried);
+# task precision likewise equalled the task F1 gain (a needed task question fixes the
+# task, a needless one changes nothing) on the report test's sweep, so neither is drawn.
+QUALITY_KEYS = ("intent_ask_recall", "task_ask_recall")
 QUALITY_TITLES = ("Intent ASK recall (asked and needed / needed)",
-                  "Task ASK precision (asked and needed / asked)",
                   "Task ASK recall (asked and needed / needed)")
 
 
