@@ -34,10 +34,10 @@ from planners.collision import PlanningWorld
 from planners.config import PlanningConfig
 from planners.diff_drive import DriveLimits, add_torso, time_profile, turn_drive_turn
 from planners.ompl_util import (
-    COARSE_FIRST,
     CheckBudget,
     InvalidEndpoint,
     PlanningTimeout,
+    _edge_valid,
     all_valid,
     plan_path,
     problem_seed,
@@ -82,13 +82,7 @@ def base_limits(config: PlanningConfig) -> tuple[np.ndarray, np.ndarray]:
 
 def _samples_valid(a: np.ndarray, b: np.ndarray, valid, step: float) -> bool:
     """Poses from ``a`` (excluded) to ``b`` at most ``step`` apart, a spread few first."""
-    n = max(1, int(math.ceil(float(np.linalg.norm(b - a)) / step)))
-    samples = a + np.outer(np.arange(1, n + 1) / n, b - a)
-    if n <= COARSE_FIRST:
-        return all_valid(samples, valid)
-    coarse = np.zeros(n, bool)
-    coarse[np.linspace(0, n - 1, COARSE_FIRST).round().astype(int)] = True
-    return all_valid(samples[coarse], valid) and all_valid(samples[~coarse], valid)
+    return _edge_valid(a, b, valid, step, euclidean=True)
 
 
 class BasePlanner:

@@ -341,11 +341,14 @@ def all_valid(samples: np.ndarray, is_valid: Callable[[np.ndarray], bool]) -> bo
 
 
 def _edge_valid(
-    a: np.ndarray, b: np.ndarray, is_valid: Callable[[np.ndarray], bool], step: float
+    a: np.ndarray, b: np.ndarray, is_valid: Callable[[np.ndarray], bool], step: float,
+    euclidean: bool = False,
 ) -> bool:
-    """Samples every ``step`` after ``a`` up to ``b`` valid; COARSE_FIRST of them, spread
-    along the edge, are checked first (a collision usually shows there, at less cost)."""
-    n = max(1, int(np.ceil(np.max(np.abs(b - a)) / step)))
+    """Samples every ``step`` (max-norm, or Euclidean) after ``a`` up to ``b`` valid;
+    COARSE_FIRST of them, spread along the edge, are checked first (a collision usually
+    shows there, at less cost)."""
+    length = float(np.linalg.norm(b - a)) if euclidean else float(np.max(np.abs(b - a)))
+    n = max(1, int(np.ceil(length / step)))
     samples = a + np.outer(np.arange(1, n + 1) / n, b - a)
     if n <= COARSE_FIRST:
         return all_valid(samples, is_valid)

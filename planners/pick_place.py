@@ -269,6 +269,31 @@ class _PlanBuilder:
         return q_to
 
 
+def _with_other_standoffs(out: _PlanBuilder, q: np.ndarray, plan, reach, replan,
+                          retries: int, timings: dict[str, float], timing_key: str,
+                          notes: list[str], label, another: str):
+    """``reach(q, plan)`` (the motions to a plan's standoff); where a motion is not
+    found, its segments are dropped and ``replan(tried)`` gives a plan from another
+    standoff, at most ``retries`` more times, each noted. Returns (q, plan)."""
+    tried: list[np.ndarray] = []
+    while True:
+        mark = len(out.segments)
+        try:
+            return reach(q, plan), plan
+        except (PlanningTimeout, InvalidEndpoint, RetimeError) as exc:
+            tried.append(plan.base)
+            if len(tried) > retries:
+                raise
+            del out.segments[mark:]
+            t0 = time.perf_counter()
+            plan = replan(tried)
+            timings[timing_key] += time.perf_counter() - t0
+            notes.append(
+                f"no motion to the standoff ({tried[-1][0]:.2f}, {tried[-1][1]:.2f}) by "
+                f"'{label(plan)}' ({exc}): {another} ({plan.base[0]:.2f}, {plan.base[1]:.2f})"
+            )
+
+
 def plan_goal(
     world: PlanningWorld,
     config: PlanningConfig,
@@ -354,27 +379,14 @@ def _plan_goal(
     timings["pick_search_s"] = time.perf_counter() - t0
     # 1. navigate to the pick standoff and reach the pre-grasp; where either motion
     # is not found, another standoff (at most PICK_RETRIES more).
-    tried: list[np.ndarray] = []
-    while True:
-        mark, q_mark = len(out.segments), q
-        try:
-            q = _reach_pregrasp(out, arm, base, w, m, q, pick, key)
-            break
-        except (PlanningTimeout, InvalidEndpoint, RetimeError) as exc:
-            tried.append(pick.base)
-            if len(tried) > PICK_RETRIES:
-                raise
-            del out.segments[mark:]
-            q = q_mark
-            t0 = time.perf_counter()
-            pick = grasp.plan_pick(goal.object_id, target=target, arriving=arriving,
-                                   skip_bases=tried)
-            timings["pick_search_s"] += time.perf_counter() - t0
-            grasp.notes.append(
-                f"no motion to the standoff ({tried[-1][0]:.2f}, {tried[-1][1]:.2f}) by "
-                f"'{goal.object_id}' ({exc}): another standoff ({pick.base[0]:.2f}, "
-                f"{pick.base[1]:.2f})"
-            )
+    def other_pick(tried: list[np.ndarray]) -> PickPlan:
+        return grasp.plan_pick(goal.object_id, target=target, arriving=arriving,
+                               skip_bases=tried)
+
+    q, pick = _with_other_standoffs(
+        out, q, pick, lambda q, plan: _reach_pregrasp(out, arm, base, w, m, q, plan, key),
+        other_pick, PICK_RETRIES, timings, "pick_search_s", grasp.notes,
+        lambda plan: goal.object_id, "another standoff")
     # 2. approach, close (grasp).
     cand: GraspCandidate = pick.candidate
     with w.without_object(goal.object_id), fine_fingers(w, cand.flat):
@@ -398,26 +410,17 @@ def _plan_goal(
     q = out.arm(arm.plan(q, [q_carry], f"{key}/carry"), q, "carry")
     # Transport and pre-place; where either motion is not found, another placement
     # (its standoff elsewhere; at most PLACE_RETRIES more).
-    tried: list[np.ndarray] = []
-    while True:
-        mark, q_mark = len(out.segments), q
-        try:
-            q = _reach_preplace(out, arm, base, m, q, place, key)
-            break
-        except (PlanningTimeout, InvalidEndpoint, RetimeError) as exc:
-            tried.append(place.base)
-            if len(tried) > PLACE_RETRIES:
-                raise
-            del out.segments[mark:]
-            q = q_mark
-            t0 = time.perf_counter()
-            place, substitute = place_somewhere(grasp, pick, goal.receptacle, q_carry, tried)
-            timings["place_search_s"] += time.perf_counter() - t0
-            grasp.notes.append(
-                f"no motion to the standoff ({tried[-1][0]:.2f}, {tried[-1][1]:.2f}) by "
-                f"'{place.receptacle}' ({exc}): another placement from "
-                f"({place.base[0]:.2f}, {place.base[1]:.2f})"
-            )
+    substitute_of = [substitute]
+
+    def other_place(tried: list[np.ndarray]) -> PlacePlan:
+        plan, substitute_of[0] = place_somewhere(grasp, pick, goal.receptacle, q_carry, tried)
+        return plan
+
+    q, place = _with_other_standoffs(
+        out, q, place, lambda q, plan: _reach_preplace(out, arm, base, m, q, plan, key),
+        other_place, PLACE_RETRIES, timings, "place_search_s", grasp.notes,
+        lambda plan: plan.receptacle, "another placement from")
+    substitute = substitute_of[0]
     q = out.arm(arm.straight(q, place.q_place, f"{key}/lower"), q, "lower")
     # 5. release, retreat, stow.
     w.detach(place.X_WO)
