@@ -89,6 +89,8 @@ class GraspPlanner(ReleaseMixin, SlideMixin):
         self.seed_postures: list[np.ndarray] = []  # first IK seeds of the current pick/place
         self.notes: list[str] = []  # what the second tiers did, for the GoalPlan
         self.skip_bases: list[np.ndarray] = []  # place standoffs not to use again
+        # Circles (world xy, radius) a placement keeps clear (another object's grasp room).
+        self.keep_away: tuple[tuple[np.ndarray, float], ...] = ()
 
     # -------------------------------------------------------------- helpers
 
@@ -432,8 +434,10 @@ class GraspPlanner(ReleaseMixin, SlideMixin):
     def sample_placements(
         self, rec: Receptacle, kind: ObjectKind, exclude: str, count: int
     ) -> list[np.ndarray]:
-        """Object centre positions near an accessible edge of ``rec`` (surface.edge_band_spots)."""
-        return edge_band_spots(self.world, self.config, rec, kind, exclude, count, self.rng)
+        """Object centre positions near an accessible edge of ``rec`` (surface.edge_band_spots),
+        clear of ``keep_away``."""
+        return edge_band_spots(self.world, self.config, rec, kind, exclude, count, self.rng,
+                               self.keep_away)
 
     def plan_place(
         self, pick: PickPlan, receptacle_id: str, carry: np.ndarray | None = None,
@@ -462,7 +466,7 @@ class GraspPlanner(ReleaseMixin, SlideMixin):
         if plan is not None:
             return plan
         # Second tier: the whole free surface, several yaws, standoffs farther aside too.
-        smap = SurfaceMap(w, self.config, rec, kind, pick.object_id)
+        smap = SurfaceMap(w, self.config, rec, kind, pick.object_id, self.keep_away)
         spots = smap.free_spots(self.rng, FREE_SPOTS)
         plan = self._place_tier(
             pick, rec, spots, carry, smap.fits, (LATERALS_M, WIDE_LATERALS_M)

@@ -26,6 +26,15 @@ target first, at most ``MAX_SUBSTITUTES``): ``GoalPlan.substitute_receptacle``
 names it and ``GoalPlan.notes`` says why, with whatever else the grasp
 planner's second tiers did (another standoff, the whole-surface search).
 
+Where no grasp of the object is free from any standoff and a close neighbour on
+its receptacle is what blocks it (the grasp is found with that neighbour taken
+away: a taller box a few centimetres beside it meets the palm), the robot first
+moves the neighbour aside on its receptacle, clear of the object's grasp room,
+then does the goal: both plans are found before anything moves, and the goal's
+``GoalPlan.prelude`` holds the move (the executor runs it first). Where no carry
+posture straight ahead of the pick standoff is free (the person stands in front),
+the carry spots to either side are tried.
+
 The planning world is left in whatever attach state planning reached: the
 caller re-syncs it from the station afterwards.
 """
@@ -43,12 +52,13 @@ from pact_drake.planners.collision import PlanningWorld
 from pact_drake.planners.config import PlanningConfig
 from pact_drake.planners.finger_padding import fine_fingers
 from pact_drake.planners.grasp import GraspFailure, GraspPlanner, PickPlan, PlacePlan
-from pact_drake.planners.grasp_geometry import GraspCandidate
+from pact_drake.planners.grasp_geometry import GraspCandidate, footprint_radius
 from pact_drake.planners.ompl_util import InvalidEndpoint, PlanningTimeout
 from pact_drake.planners.retime import RetimeError
 from pydrake.math import RigidTransform, RollPitchYaw
 from pydrake.trajectories import PiecewisePolynomial
 
+from pact_drake.catalog import receptacle_under
 from pact_drake.fetch import FetchSpec, load_fetch_spec
 from pact_drake.world import Goal, SceneCatalog
 
@@ -56,9 +66,18 @@ GOAL_KINDS = ("pick_place", "bring_to_person")
 # Grasp-frame spots (forward of the base centre, height; None = carry_height_m) tried
 # in turn for the carry posture.
 CARRY_SPOTS = ((0.3, None), (0.3, 1.2), (0.4, None), (0.4, 0.9), (0.3, 0.9), (0.5, None))
+# Sideways offsets (m, + to the base's left) of the carry spots, tried when none straight
+# ahead is free (the person or furniture in front of the pick standoff).
+CARRY_ASIDE_M = (-0.15, 0.15)
 PICK_RETRIES = 2  # other pick standoffs tried when the motion to one is not found
 PLACE_RETRIES = 2  # other placements tried when the motion to one's standoff is not found
 MAX_SUBSTITUTES = 2  # other receptacles of the target's kind and room tried for a placement
+# A neighbour standing this close (gap between the footprints' circles) may block every
+# grasp of an object; at most MAX_BLOCKERS of them, nearest first, are tried as the
+# one to move aside, and the moved one keeps GRASP_ROOM_M clear of the object's circle.
+BLOCKER_GAP_M = 0.08
+MAX_BLOCKERS = 2
+GRASP_ROOM_M = 0.08
 
 
 @dataclass
@@ -91,10 +110,15 @@ class GoalPlan:
     timings: dict[str, float] = field(default_factory=dict)
     substitute_receptacle: str | None = None
     notes: list[str] = field(default_factory=list)
+    # Run first: a neighbour that blocked every grasp of the object, moved aside on its
+    # receptacle (its own plan; None: nothing to move).
+    prelude: GoalPlan | None = None
 
     @property
     def duration(self) -> float:
-        return sum(s.duration for s in self.segments)
+        """The motions' duration, the prelude's included."""
+        own = sum(s.duration for s in self.segments)
+        return own + (self.prelude.duration if self.prelude is not None else 0.0)
 
     @property
     def substitute(self) -> str | None:
@@ -180,21 +204,33 @@ def stow_here(world: PlanningWorld, model: FetchSpec, q: np.ndarray) -> np.ndarr
 def carry_posture(
     world: PlanningWorld, config: PlanningConfig, grasp: GraspPlanner, q: np.ndarray
 ) -> np.ndarray:
-    """An arm posture holding the object close over the base (else: keep the lift pose)."""
+    """An arm posture holding the object close over the base (else: keep the lift pose).
+
+    The spots straight ahead of the base first (``CARRY_SPOTS``); where none is free
+    (the person stands in front of the pick standoff), the same spots to either side
+    (``CARRY_ASIDE_M``), and the grasp planner's notes say so. The lift pose, the last
+    resort, holds the object out low over the pick surface: it meets the next
+    receptacle's edge at every place standoff."""
     m = grasp.model
     x, y, yaw = q[m.base]
     R_WB = RollPitchYaw(0, 0, yaw).ToRotationMatrix()
     X_WG_now = world.X_WG(q)
     # Keep the gripper's orientation relative to the base; bring it in and up
     # (a level side grasp cannot come in close at shoulder height: lower then).
-    for forward, height in CARRY_SPOTS:
-        height = config.carry_height_m if height is None else height
-        p = np.array([x, y, 0.0]) + R_WB.multiply(np.array([forward, 0.0, 0.0]))
-        p[2] = height
-        X = RigidTransform(X_WG_now.rotation(), p)
-        sol = grasp.ik.solve(X, q, [q, m.ready], accept=world.is_free)
-        if sol is not None:
-            return sol
+    for aside in (0.0, *CARRY_ASIDE_M):
+        for forward, height in CARRY_SPOTS:
+            height = config.carry_height_m if height is None else height
+            p = np.array([x, y, 0.0]) + R_WB.multiply(np.array([forward, aside, 0.0]))
+            p[2] = height
+            X = RigidTransform(X_WG_now.rotation(), p)
+            sol = grasp.ik.solve(X, q, [q, m.ready], accept=world.is_free)
+            if sol is not None:
+                if aside:
+                    side = "left" if aside > 0 else "right"
+                    grasp.notes.append(
+                        f"carried to the robot's {side} ({abs(aside):.2f} m aside): no carry "
+                        "posture straight ahead of the base was free")
+                return sol
     return q
 
 
@@ -310,20 +346,14 @@ def plan_goal(
     """
     check_goal(world.catalog, goal)
     q, m = np.asarray(q, float), model or load_fetch_spec()
-    X_WO = world.object_pose(goal.object_id)
     try:
         try:
-            return _plan_goal(world, config, q, goal, int(seed), key, m)
-        except _TopFoundNoPlace as exc:
-            # A flat object's top grasp found no placement under the target's board:
-            # the goal once more, picked in a tilted grasp (the wrist lower).
-            world.detach(X_WO)
-            try:
-                plan = _plan_goal(world, config, q, goal, int(seed), f"{key}/tilted", m,
-                                  only_tilted=True)
-            except GraspFailure:
+            return _plan_tilting(world, config, q, goal, int(seed), key, m)
+        except _NoGrasp as exc:
+            # Every grasp met something: a neighbour standing close, moved aside first?
+            plan = _move_neighbour_first(world, config, q, goal, int(seed), key, m)
+            if plan is None:
                 raise exc.failure from None
-            plan.notes.insert(0, f"picked in a tilted grasp ({exc.failure} in a top grasp)")
             return plan
     except GraspFailure as exc:
         raise GoalFailure(exc.reason, str(exc)) from exc
@@ -335,6 +365,103 @@ def plan_goal(
         raise GoalFailure("collision", f"{exc}{touching}") from exc
     except RetimeError as exc:
         raise GoalFailure("collision", str(exc)) from exc
+
+
+def _plan_tilting(w: PlanningWorld, cfg: PlanningConfig, q: np.ndarray, goal: Goal, seed: int,
+                  key: str, m: FetchSpec, keep_away: tuple = ()) -> GoalPlan:
+    """``_plan_goal``; where a flat object's top grasp found no placement under the
+    target's board, the goal once more, picked in a tilted grasp (the wrist lower)."""
+    X_WO = w.object_pose(goal.object_id)
+    try:
+        return _plan_goal(w, cfg, q, goal, seed, key, m, keep_away=keep_away)
+    except _TopFoundNoPlace as exc:
+        w.detach(X_WO)
+        try:
+            plan = _plan_goal(w, cfg, q, goal, seed, f"{key}/tilted", m, only_tilted=True,
+                              keep_away=keep_away)
+        except (GraspFailure, _NoGrasp):
+            raise exc.failure from None
+        plan.notes.insert(0, f"picked in a tilted grasp ({exc.failure} in a top grasp)")
+        return plan
+
+
+def _resting_on(world: PlanningWorld, object_id: str):
+    """The receptacle ``object_id`` rests on in the planning world (None: none)."""
+    kind = world.kinds[world.catalog.object(object_id).kind]
+    p = world.object_pose(object_id).translation()
+    return receptacle_under(world.catalog, tuple(p), kind.size[2] / 2, tol=0.05)
+
+
+def close_neighbours(world: PlanningWorld, object_id: str) -> list[str]:
+    """Objects on ``object_id``'s receptacle whose footprint circles come within
+    ``BLOCKER_GAP_M`` of its own, nearest first (at most ``MAX_BLOCKERS``)."""
+    rec = _resting_on(world, object_id)
+    if rec is None:
+        return []
+    kinds, catalog = world.kinds, world.catalog
+    p = world.object_pose(object_id).translation()
+    r = footprint_radius(kinds[catalog.object(object_id).kind])
+    near = []
+    for o in catalog.objects:
+        if o.id == object_id:
+            continue
+        p_o = world.object_pose(o.id).translation()
+        d = float(np.linalg.norm(p_o[:2] - p[:2]))
+        if d - r - footprint_radius(kinds[o.kind]) >= BLOCKER_GAP_M:
+            continue
+        on = _resting_on(world, o.id)
+        if on is not None and on.id == rec.id:
+            near.append((round(d, 6), o.id))
+    return [i for _, i in sorted(near)[:MAX_BLOCKERS]]
+
+
+def _move_neighbour_first(w: PlanningWorld, cfg: PlanningConfig, q: np.ndarray, goal: Goal,
+                          seed: int, key: str, m: FetchSpec) -> GoalPlan | None:
+    """Every grasp of the goal's object met the scene: where a close neighbour on its
+    receptacle is what blocks it (the object's grasp found with that neighbour taken
+    away), plan moving the neighbour aside on its receptacle (clear of the object's
+    grasp room), then the goal from there. The goal's plan carries the move as its
+    ``prelude`` and says so in its notes. None when no neighbour blocks or either plan
+    is not found (the planning world is then as it was)."""
+    target = w.catalog.receptacle(goal.receptacle)
+    poses = {o.id: w.object_pose(o.id) for o in w.catalog.objects}
+    p = poses[goal.object_id].translation()
+    room = footprint_radius(w.kinds[w.catalog.object(goal.object_id).kind]) + GRASP_ROOM_M
+    rng = np.random.default_rng(np.random.SeedSequence([seed, stable_hash(f"{key}/blockers")]))
+    for other in close_neighbours(w, goal.object_id):
+        with w.without_object(other):
+            try:
+                GraspPlanner(w, cfg, rng).plan_pick(goal.object_id, target=target)
+            except GraspFailure:
+                continue  # it is not (alone) what blocks the grasp
+        rec = _resting_on(w, other)
+        aside = Goal("pick_place", other, rec.id)
+        try:
+            prelude = _plan_tilting(w, cfg, q, aside, seed, f"{key}/aside:{other}", m,
+                                    keep_away=((p[:2], room),))
+            traj = prelude.segments[-1].trajectory
+            q_after = traj.value(traj.end_time()).ravel()
+            plan = _plan_tilting(w, cfg, q_after, goal, seed, key, m)
+        except (GraspFailure, _NoGrasp, PlanningTimeout, InvalidEndpoint, RetimeError):
+            _restore(w, poses)
+            continue
+        moved = prelude.place.X_WO.translation()
+        where = prelude.placed_goal.receptacle
+        plan.prelude = prelude
+        how = f" ({prelude.note})" if prelude.notes else ""
+        plan.notes.insert(0, (
+            f"moved '{other}' aside on '{where}' first, to ({moved[0]:.2f}, {moved[1]:.2f}){how}: "
+            f"every grasp of '{goal.object_id}' met it"))
+        return plan
+    return None
+
+
+def _restore(w: PlanningWorld, poses: dict[str, RigidTransform]) -> None:
+    """Put every object back at ``poses``, the hand empty."""
+    if w.held is not None:
+        w.detach(poses[w.held.object_id])
+    for object_id, X in poses.items():
+        w.set_object_pose(object_id, X)
 
 
 def _reach_pregrasp(out: _PlanBuilder, arm: ArmPlanner, base: BasePlanner, w: PlanningWorld,
@@ -370,6 +497,14 @@ def _reach_preplace(out: _PlanBuilder, arm: ArmPlanner, base: BasePlanner, m: Fe
     return out.arm(arm.follow(q, slide, f"{key}/insert"), q, "insert")
 
 
+class _NoGrasp(Exception):
+    """No grasp of the goal's object from any standoff (``failure``, reason no_ik)."""
+
+    def __init__(self, failure: GraspFailure) -> None:
+        self.failure = failure
+        super().__init__(str(failure))
+
+
 class _TopFoundNoPlace(Exception):
     """A top grasp of a flat object found no placement under a board (``failure``)."""
 
@@ -380,10 +515,11 @@ class _TopFoundNoPlace(Exception):
 
 def _plan_goal(
     w: PlanningWorld, cfg: PlanningConfig, q: np.ndarray, goal: Goal, seed: int, key: str,
-    m: FetchSpec, only_tilted: bool = False,
+    m: FetchSpec, only_tilted: bool = False, keep_away: tuple = (),
 ) -> GoalPlan:
     rng = np.random.default_rng(np.random.SeedSequence([seed, stable_hash(key)]))
     grasp = GraspPlanner(w, cfg, rng)
+    grasp.keep_away = tuple(keep_away)
     arm = ArmPlanner(w, cfg, seed)
     base = BasePlanner(w, cfg, seed)
     out = _PlanBuilder(m, cfg)
@@ -395,8 +531,13 @@ def _plan_goal(
     ik0 = grasp.ik.solve_time_s
     target = w.catalog.receptacle(goal.receptacle)
     arriving = None if m.is_stowed(q) else q  # the stow is a poor IK seed
-    pick = grasp.plan_pick(goal.object_id, target=target, arriving=arriving,
-                           only_tilted=only_tilted)
+    try:
+        pick = grasp.plan_pick(goal.object_id, target=target, arriving=arriving,
+                               only_tilted=only_tilted)
+    except GraspFailure as failure:
+        if failure.reason == "no_ik" and not only_tilted:
+            raise _NoGrasp(failure) from failure
+        raise
     timings["ik_s"] += grasp.ik.solve_time_s - ik0
     timings["pick_search_s"] = time.perf_counter() - t0
     # 1. navigate to the pick standoff and reach the pre-grasp; where either motion
@@ -498,12 +639,14 @@ def plan_stow(
 
 
 __all__ = [
+    "CARRY_ASIDE_M",
     "CARRY_SPOTS",
     "GoalFailure",
     "GoalPlan",
     "Segment",
     "carry_posture",
     "check_goal",
+    "close_neighbours",
     "expand",
     "plan_goal",
     "place_somewhere",

@@ -83,10 +83,16 @@ class SurfaceMap:
         rec: Receptacle,
         kind: ObjectKind,
         exclude: str,
+        keep_away: tuple[tuple[np.ndarray, float], ...] = (),
     ) -> None:
         self.world, self.config, self.rec, self.kind = world, config, rec, kind
         self.radius = footprint_radius(kind)
-        self.obstacles: list[Footprint] = []
+        # ``keep_away``: circles (world xy, radius) kept clear as if objects stood there.
+        self.obstacles: list[Footprint] = [
+            Footprint(np.array(world_to_surface(rec, (float(xy[0]), float(xy[1])))), None, 0.0,
+                      float(r))
+            for xy, r in keep_away
+        ]
         for o in world.catalog.objects:
             if o.id == exclude:
                 continue
@@ -193,10 +199,12 @@ def edge_band_spots(
     exclude: str,
     count: int,
     rng: np.random.Generator,
+    keep_away: tuple[tuple[np.ndarray, float], ...] = (),
 ) -> list[np.ndarray]:
     """Up to ``count`` object centre positions (W) on the free part of ``rec``'s surface
     within ``place_edge_reach_m`` of an accessible edge, clear of the other objects'
-    circumscribed circles (any yaw fits): the first, cheap spots a placement tries."""
+    circumscribed circles (any yaw fits) and of the ``keep_away`` circles (world xy,
+    radius): the first, cheap spots a placement tries."""
     radius = footprint_radius(kind)
     margin = radius + config.place_edge_margin_m
     hx, hy = rec.extent[0] / 2 - margin, rec.extent[1] / 2 - margin
@@ -204,7 +212,7 @@ def edge_band_spots(
         return []
     if rec.clearance is not None and rec.clearance < kind.size[2] + 0.03:
         return []
-    others = []
+    others = [(np.asarray(xy, float)[:2], float(r)) for xy, r in keep_away]
     for o in world.catalog.objects:
         if o.id == exclude:
             continue

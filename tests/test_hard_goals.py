@@ -233,3 +233,53 @@ def test_shelf_goal_that_was_no_ik_now_succeeds(scene, object_id, target):
     # Under the board the hand moves in and out as straight chains, not free arm motions.
     under = plan.pick.extraction if shelf.id != target else plan.place.insertion
     assert under is not None and len(under) > 0
+
+
+def _case(object_id: str, target: str) -> dict:
+    return next(c for c in CASES if c["object"] == object_id and c["target"] == target)
+
+
+@pytest.mark.slow
+def test_a_neighbour_blocking_every_grasp_is_moved_aside_first():
+    """The README default day: a cereal box the person set 4 cm beside a cracker box meets
+    the palm in every grasp of the cracker box (before: no_ik). The robot moves the
+    cereal box aside on the same counter, clear of the cracker box's grasp room, then
+    does the goal; both end on their receptacles."""
+    from pact_drake.planners.grasp_geometry import footprint_radius
+    from pact_drake.planners.pick_place import GRASP_ROOM_M, close_neighbours
+
+    case = _case("cracker_box", "dining_table")
+    executor, outcome = replay(case)
+    assert outcome.success, f"{outcome.reason} {outcome.message}"
+    plan = executor.last_plan
+    assert plan.prelude is not None and plan.prelude.goal.object_id == "cereal_box"
+    assert plan.prelude.placed_goal.receptacle == "kitchen_counter"
+    assert plan.notes[0].startswith("moved 'cereal_box' aside on 'kitchen_counter' first")
+    assert plan.duration > plan.prelude.duration > 0
+    st = executor.station
+    cereal = st.object_pose("cereal_box").translation()
+    counter = st.catalog.receptacle("kitchen_counter")
+    assert abs(cereal[0] - counter.center[0]) <= counter.extent[0] / 2
+    assert abs(cereal[1] - counter.center[1]) <= counter.extent[1] / 2
+    start = np.array(case["objects"]["cracker_box"][:2])
+    room = footprint_radius(KINDS["cracker_box"]) + GRASP_ROOM_M
+    assert np.linalg.norm(cereal[:2] - start) > room + footprint_radius(KINDS["cereal_box"])
+    # The rule that found it: the cereal box is the cracker box's nearest close neighbour.
+    world = PlanningWorld(load_scene("apartment"), KINDS, PlanningConfig())
+    for object_id, pose in case["objects"].items():
+        X = RigidTransform(Quaternion(np.array(pose[3:]) / np.linalg.norm(pose[3:])), pose[:3])
+        world.set_object_pose(object_id, X)
+    assert close_neighbours(world, "cracker_box")[0] == "cereal_box"
+
+
+@pytest.mark.slow
+def test_carry_posture_goes_aside_when_the_person_stands_in_front():
+    """The README default day: an upright book picked from the sofa with the person
+    standing in front of the robot. No carry posture straight ahead was free, the arm
+    kept the lift pose (the book held out low), and the book met the bed's edge at every
+    place standoff (before: no_ik, "no collision-free placement"). The carry posture now
+    goes to the side away from the person."""
+    executor, outcome = replay(_case("green_book", "bed"))
+    assert outcome.success, f"{outcome.reason} {outcome.message}"
+    assert any(n.startswith("carried to the robot's") for n in executor.last_plan.notes)
+    assert executor.last_plan.prelude is None

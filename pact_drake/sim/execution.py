@@ -336,6 +336,15 @@ class AssistanceExecutor:
     # ------------------------------------------------------------ execution
 
     def _run(self, plan: GoalPlan) -> str:
+        """Run ``plan``'s segments (its prelude first: a neighbour moved aside, which must
+        then stand on its receptacle); returns "ok" or the failure's reason."""
+        prelude = getattr(plan, "prelude", None)
+        if prelude is not None:
+            reason = self._run(prelude)
+            if reason == "ok":
+                reason = self._judge(prelude.placed_goal)[1]
+            if reason != "ok":
+                return reason
         st = self.station
         held_weld = None
         held_X_GO = None
