@@ -63,8 +63,8 @@ class TopOnlySelection(Selection):
             kept[int(np.argmax(scores))] = True
         return kept
 
-    def task_kept(self, head: TaskHead, scores: np.ndarray, observation: Observation
-                  ) -> np.ndarray:
+    def task_kept(self, head: TaskHead, scores: np.ndarray, observation: Observation,
+                  items: tuple[Task, ...]) -> np.ndarray:
         kept = np.zeros(len(scores), dtype=bool)
         k = head.expected_remaining(observation)
         kept[np.argsort(-scores, kind="stable")[:k]] = True
@@ -80,8 +80,8 @@ class AcceptAllSelection(Selection):
     def intent_kept(self, head: IntentHead, scores: np.ndarray) -> np.ndarray:
         return np.ones(len(scores), dtype=bool)
 
-    def task_kept(self, head: TaskHead, scores: np.ndarray, observation: Observation
-                  ) -> np.ndarray:
+    def task_kept(self, head: TaskHead, scores: np.ndarray, observation: Observation,
+                  items: tuple[Task, ...]) -> np.ndarray:
         return np.ones(len(scores), dtype=bool)
 
 
@@ -109,8 +109,8 @@ class RandomSelection(Selection):
     def intent_kept(self, head: IntentHead, scores: np.ndarray) -> np.ndarray:
         return self._draw(len(scores))
 
-    def task_kept(self, head: TaskHead, scores: np.ndarray, observation: Observation
-                  ) -> np.ndarray:
+    def task_kept(self, head: TaskHead, scores: np.ndarray, observation: Observation,
+                  items: tuple[Task, ...]) -> np.ndarray:
         return self._draw(len(scores))
 
 

@@ -63,6 +63,39 @@ def filter_kept(scores: np.ndarray, threshold: float, max_kept: int,
     return kept
 
 
+def diverse_kept(scores: np.ndarray, items: tuple, threshold: float, max_kept: int,
+                 same_kind: float, same_category: float) -> np.ndarray:
+    """Kept mask of task candidates that do not repeat one another.
+
+    In score order, the best is always kept. A later candidate whose object has
+    the kind of one already kept has its score multiplied by ``same_kind``; one
+    that shares only the category, by ``same_category`` (the robot's learned
+    chance that the remaining tasks hold two such objects, see
+    :meth:`reasoning.intent_knowledge.IntentKnowledge.repeat_factors`). It is
+    kept if that discounted score still reaches ``threshold``; at most
+    ``max_kept``. Two mugs for one "bring a mug" need are one right and one
+    wrong prediction under the judge's one-to-one matching.
+    """
+    kept = np.zeros(len(scores), dtype=bool)
+    if len(scores) == 0:
+        return kept
+    order = np.argsort(-scores, kind="stable")
+    kept[order[0]] = True
+    kinds = [items[order[0]].object_kind]
+    cats = [items[order[0]].object_category]
+    for i in order[1:]:
+        if len(kinds) >= max_kept:
+            break
+        t = items[i]
+        factor = same_kind if t.object_kind in kinds else (
+            same_category if t.object_category in cats else 1.0)
+        if scores[i] * factor >= threshold:
+            kept[i] = True
+            kinds.append(t.object_kind)
+            cats.append(t.object_category)
+    return kept
+
+
 def to_scored(items: tuple, scores: np.ndarray, kept: np.ndarray) -> tuple[Scored, ...]:
     return tuple(Scored(candidate=c, score=float(s), kept=bool(k))
                  for c, s, k in zip(items, scores, kept, strict=True))

@@ -57,7 +57,12 @@ class RobotConfig:
     history_top_k: int = 8
     """Retrieved records per step."""
     history_decay: float = 0.95
-    """Retrieval score = cosine x history_decay ** (awake hours back)."""
+    """Retrieval score = cosine x history_decay ** (awake hours back) x routine kernel."""
+    history_hour_weight: float = 0.8
+    """Routine kernel: a record at another hour of day counts (1 - this) + this x a Gaussian
+    of the hour difference (0: no time-of-day preference)."""
+    history_hour_sigma: float = 1.0
+    """Routine kernel width in hours."""
     hours_per_day: int = 12
     """Awake hours per day (9 am .. 8 pm) used to count hours back across days."""
 
@@ -99,6 +104,12 @@ class RobotConfig:
     """Belief in a generic-prior slot relative to a learned one seen once (weight 0.5)."""
     learned_slots: int = 8
     """Learned slots kept per intent and collaboration type (most often seen first)."""
+    repeat_prior_pairs: float = 4.0
+    """Pseudo-pairs of the generic prior on repeated kinds/categories among remaining tasks."""
+    repeat_prior_kind: float = 0.05
+    """Prior chance that two remaining tasks move objects of one kind."""
+    repeat_prior_category: float = 0.2
+    """Prior chance that two remaining tasks move different kinds of one category."""
 
     # --- ask costs (shared with the ask policies) ---------------------------
     c_ask: float = 0.3
@@ -127,6 +138,10 @@ class RobotConfig:
         if not 0.0 < self.history_decay <= 1.0:
             raise ValueError(
                 f"RobotConfig.history_decay must be in (0, 1], got {self.history_decay}")
+        if not 0.0 <= self.history_hour_weight <= 1.0 or self.history_hour_sigma <= 0.0:
+            raise ValueError(
+                "RobotConfig.history_hour_weight must be in [0, 1] and history_hour_sigma "
+                f"> 0, got {self.history_hour_weight} and {self.history_hour_sigma}")
         if self.c_err <= 0:
             raise ValueError(f"RobotConfig.c_err must be > 0, got {self.c_err}")
 

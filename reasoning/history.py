@@ -84,6 +84,8 @@ class HistoryStore:
 
     decay: float = 0.95
     hours_per_day: int = 12
+    hour_weight: float = 0.0  # routine: how much a record at another hour of day counts less
+    hour_sigma: float = 1.0  # hours: the width of that time-of-day kernel
     records: list[HistoryRecord] = field(default_factory=list)
     _embeddings: list[np.ndarray] = field(default_factory=list, repr=False)
     path: Path | None = None  # if set, each appended record is written at once
@@ -120,12 +122,18 @@ class HistoryStore:
         return (day - days) * self.hours_per_day + (hour - hours)
 
     def retrieval_scores(self, query: np.ndarray, day: int, hour: int) -> np.ndarray:
-        """cosine x decay ** hours_back for every record; records not before now get -inf."""
+        """cosine x decay ** hours_back x routine kernel for every record; records not
+        before now get -inf. The routine kernel, (1 - w) + w exp(-dh^2 / 2 sigma^2) with
+        dh the difference in hour of day, favours what happened at this time of day."""
         if not self.records:
             return np.zeros(0)
         cos = np.stack(self._embeddings) @ query.astype(np.float32)
         back = self.hours_back(day, hour)
         scores = cos.astype(np.float64) * self.decay ** np.maximum(back, 0.0)
+        if self.hour_weight > 0.0:
+            dh = np.array([r.hour for r in self.records], dtype=np.float64) - hour
+            scores *= (1.0 - self.hour_weight) + self.hour_weight * np.exp(
+                -0.5 * (dh / self.hour_sigma) ** 2)
         scores[back <= 0] = -np.inf
         return scores
 

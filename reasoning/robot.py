@@ -105,9 +105,9 @@ class Selection:
     def intent_kept(self, head: IntentHead, scores: np.ndarray) -> np.ndarray:
         return head.filter(scores)
 
-    def task_kept(self, head: TaskHead, scores: np.ndarray, observation: Observation
-                  ) -> np.ndarray:
-        return head.filter(scores, observation)
+    def task_kept(self, head: TaskHead, scores: np.ndarray, observation: Observation,
+                  items: tuple[Task, ...]) -> np.ndarray:
+        return head.filter(scores, observation, items)
 
     def begin_step(self, state: RobotState, catalog: SceneCatalog) -> None:
         """Called once per step before the hooks below (x_t and the scene)."""
@@ -175,7 +175,9 @@ class Robot:
         self.task_head = TaskHead(config, self.vocabulary, self.seed, self.intent_head.encoder,
                                   self.knowledge)
         self.history = HistoryStore(decay=config.history_decay,
-                                    hours_per_day=config.hours_per_day, path=history_path)
+                                    hours_per_day=config.hours_per_day,
+                                    hour_weight=config.history_hour_weight,
+                                    hour_sigma=config.history_hour_sigma, path=history_path)
         self.personas: dict[str, Persona] = {}
         self.days_trained = 0
         self.current_catalog: SceneCatalog | None = None  # the scene of the step in progress
@@ -290,7 +292,7 @@ class Robot:
         tset = self.task_head.propose(final_intents, live["ctx"], observation, live["catalog"],
                                       task_inputs)
         tscores = self.task_head.score(tset)
-        tkept = self.selection.task_kept(self.task_head, tscores, observation)
+        tkept = self.selection.task_kept(self.task_head, tscores, observation, tset.items)
         tscored = tuple(Scored(c, float(s), bool(k))
                         for c, s, k in zip(tset.items, tscores, tkept, strict=True))
         return tscored, tset.rows, task_inputs
@@ -454,14 +456,15 @@ class Robot:
             return
         intents = tuple(self.task_head.resolve(Intent(id=i, text=i)).id
                         if self.vocabulary.get(i) is None else i for i in intents)
-        self.knowledge.observe_first_task(intents, obs, catalog)
         tasks: list[Task] = []
         if t_stage.answer is not None:
-            tasks += [t for t in t_stage.answer.tasks if not is_observed_task(t, obs)]
+            answered = tuple(t for t in t_stage.answer.tasks if not is_observed_task(t, obs))
+            tasks += answered
+            self.knowledge.observe_answer_set(answered, obs.collaboration)
         if t_labels is not None:
             tasks += [s.candidate for s, y in zip(t_stage.candidates, t_labels, strict=True)
                       if y]
-        self.knowledge.observe_tasks(intents, tuple(tasks), obs.collaboration, catalog)
+        self.knowledge.observe_step(intents, obs, tuple(tasks), catalog)
 
     def _history_record(self, step: RobotStep, feedback: Feedback | None,
                         i_labels: np.ndarray | None, t_labels: np.ndarray | None

@@ -10,8 +10,9 @@ activities. The top N_T by prior become candidates.
 Each candidate's feature row for the learned scorer holds the task text's
 embedding (object identity, for the person's preferences), structured
 features (similarities, slot structure, placement, history vote, prior) and
-the time features (checked for NaN at the source). Scoring and filtering
-work as in the intent head.
+the time features (checked for NaN at the source). Scoring works as in the
+intent head; the kept set does not repeat a kept object's kind or category
+more than the person's answered tasks show they repeat (:func:`diverse_kept`).
 """
 
 from __future__ import annotations
@@ -36,6 +37,7 @@ from .candidates import (
     CandidateSet,
     IntentEncoder,
     activity_text,
+    diverse_kept,
     filter_kept,
     pick_place_text,
     softmax,
@@ -396,11 +398,21 @@ class TaskHead:
     def score(self, cset: CandidateSet) -> np.ndarray:
         return self.scorer.mix(cset.prior, cset.rows) if len(cset) else np.zeros(0)
 
-    def filter(self, scores: np.ndarray, observation: Observation | None = None) -> np.ndarray:
+    def filter(self, scores: np.ndarray, observation: Observation | None = None,
+               items: tuple[Task, ...] | None = None, threshold: float | None = None
+               ) -> np.ndarray:
+        """Kept mask: score >= threshold, at most the expected remaining tasks; with
+        ``items``, candidates that repeat a kept one's object kind or category are
+        discounted by the learned repeat factors (:func:`diverse_kept`)."""
         max_kept = self.config.max_kept_tasks
+        thr = self.config.task_keep_threshold if threshold is None else threshold
         if observation is not None:
             max_kept = min(max_kept, max(self.expected_remaining(observation), 1))
-        return filter_kept(scores, self.config.task_keep_threshold, max_kept)
+        if items is None or observation is None:
+            return filter_kept(scores, thr, max_kept)
+        same_kind, same_cat = self.knowledge.repeat_factors(
+            observation.collaboration, self.expected_remaining(observation))
+        return diverse_kept(scores, items, thr, max_kept, same_kind, same_cat)
 
     def __call__(self, intents: tuple[Intent, ...], ctx: Context, observation: Observation,
                  catalog: SceneCatalog, inputs: TaskInputs
@@ -408,7 +420,7 @@ class TaskHead:
         """Head_task(C): candidates, and the Scored tuple with kept flags."""
         cset = self.propose(intents, ctx, observation, catalog, inputs)
         scores = self.score(cset)
-        return cset, to_scored(cset.items, scores, self.filter(scores, observation))
+        return cset, to_scored(cset.items, scores, self.filter(scores, observation, cset.items))
 
     def rows_for(self, tasks: tuple[Task, ...], intents: tuple[Intent, ...], ctx: Context,
                  observation: Observation, catalog: SceneCatalog,

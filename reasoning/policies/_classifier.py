@@ -31,6 +31,7 @@ from pact_drake.reasoning.policies._common import (
 )
 from pact_drake.reasoning.policies._default import default_ask, paced
 from pact_drake.reasoning.policies._mlp import as_batch, make_mlp
+from pact_drake.reasoning.policies._pacing import BudgetPacer
 from torch import nn
 
 
@@ -92,6 +93,7 @@ class ClassifierAskPolicy(AskPolicy):
         self.labels: list[bool] = []
         self.n_trained_days = 0
         self.calibrated = False  # trained on enough labels of both classes
+        self.pacer = BudgetPacer()  # spreads the budget over the day (reasoning.policies._pacing)
 
     # -- subclass hooks --
     def loss(self, p_ask: torch.Tensor, logits: torch.Tensor, needed: torch.Tensor) -> torch.Tensor:
@@ -126,7 +128,7 @@ class ClassifierAskPolicy(AskPolicy):
         return AskDecision(ask=p > thr, probability=p, info=info)
 
     def decide(self, ctx: AskContext) -> AskDecision:
-        return self.decide_features(ask_features(ctx))
+        return self.pacer.gate(ctx, self.decide_features(ask_features(ctx)))
 
     def record_features(self, x: np.ndarray, needed: bool) -> None:
         self.features.append(check_features(x))
@@ -134,6 +136,7 @@ class ClassifierAskPolicy(AskPolicy):
 
     def record(self, ctx: AskContext, decision: AskDecision, asked: bool, needed: bool) -> None:
         self.record_features(ask_features(ctx), needed)
+        self.pacer.observe(decision)
 
     def _standardize(self, x: np.ndarray) -> np.ndarray:
         if not self.cfg.norm_obs:
@@ -200,6 +203,7 @@ class ClassifierAskPolicy(AskPolicy):
             "labels": list(self.labels),
             "n_trained_days": self.n_trained_days,
             "calibrated": self.calibrated,
+            "pacer": self.pacer.state_dict(),
         }
 
     def load_state_dict(self, state: dict[str, Any]) -> None:
@@ -227,3 +231,4 @@ class ClassifierAskPolicy(AskPolicy):
         self.features, self.labels = feats, labels
         self.n_trained_days = int(state.get("n_trained_days", 0))
         self.calibrated = bool(state.get("calibrated", False))
+        self.pacer.load_state_dict(state.get("pacer"))

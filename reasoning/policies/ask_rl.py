@@ -50,6 +50,7 @@ from pact_drake.reasoning.policies._common import (
 )
 from pact_drake.reasoning.policies._default import default_ask, paced
 from pact_drake.reasoning.policies._mlp import as_batch, make_mlp
+from pact_drake.reasoning.policies._pacing import BudgetPacer
 from pact_drake.reasoning.policies.rewards import ask_reward
 from torch import nn
 
@@ -366,6 +367,7 @@ class AskRLPolicy(AskPolicy):
         self.explore = self.ppo.explore  # sample (training) or greedy; settable per instance
         self.learner = PPOLearner(self.ppo, policy_seed(seed, stage, self.name))
         self.replay: list[tuple[np.ndarray, bool]] = []  # (features, needed) of every day
+        self.pacer = BudgetPacer()  # spreads the budget over the day (reasoning.policies._pacing)
 
     # -- decisions on feature vectors (also what the Gymnasium env drives) --
     def decide_features(self, x: np.ndarray) -> AskDecision:
@@ -387,9 +389,11 @@ class AskRLPolicy(AskPolicy):
 
     # -- the AskPolicy interface --
     def decide(self, ctx: AskContext) -> AskDecision:
-        return self.decide_features(ask_features(ctx))
+        decision = self.decide_features(ask_features(ctx))
+        return decision if self.explore else self.pacer.gate(ctx, decision)
 
     def record(self, ctx: AskContext, decision: AskDecision, asked: bool, needed: bool) -> None:
+        self.pacer.observe(decision)
         x = ask_features(ctx)
         reward = ask_reward(asked, needed, self.c_ask)
         self.record_features(x, asked, reward)  # a refused question is the skip it became
@@ -439,6 +443,7 @@ class AskRLPolicy(AskPolicy):
             "ppo_config": dataclasses.asdict(self.ppo),
             "learner": self.learner.state_dict(),
             "replay": [[f.tolist(), nd] for f, nd in self.replay],
+            "pacer": self.pacer.state_dict(),
         }
 
     def load_state_dict(self, state: dict[str, Any]) -> None:
@@ -457,3 +462,4 @@ class AskRLPolicy(AskPolicy):
                            for f, nd in state.get("replay", [])]
         except (TypeError, ValueError) as exc:
             raise PolicyCheckpointError(f"{self.name} checkpoint: malformed replay: {exc}") from exc
+        self.pacer.load_state_dict(state.get("pacer"))

@@ -30,6 +30,7 @@ from pact_drake.reasoning.ask_features import FEATURE_INDEX, ask_features, norma
 from pact_drake.reasoning.ask_policy import AskContext, AskDecision, AskPolicy
 from pact_drake.reasoning.policies._common import PolicyCheckpointError, check_header, check_stage
 from pact_drake.reasoning.policies._default import DefaultRule, default_ask, paced
+from pact_drake.reasoning.policies._pacing import BudgetPacer
 
 
 @dataclass
@@ -75,6 +76,7 @@ class AskConformalPolicy(AskPolicy):
             )
         self.calibration: list[float] = []  # nonconformity scores of earlier days
         self.pending: list[float] = []  # today's, joined at end_of_day
+        self.pacer = BudgetPacer()  # spreads the budget over the day (reasoning.policies._pacing)
         self.q_hat = 1.0
         self.n_judged = 0
         self.n_covered = 0
@@ -115,9 +117,9 @@ class AskConformalPolicy(AskPolicy):
     def decide(self, ctx: AskContext) -> AskDecision:
         if not self.calibrated:  # the uncertainty default until calibrated
             ask, u, info = default_ask(ask_features(ctx))
-            return AskDecision(ask=ask, probability=None,
-                               info={**info, "q_hat": self.q_hat,
-                                     "n_calibration": len(self.calibration)})
+            return self.pacer.gate(ctx, AskDecision(
+                ask=ask, probability=u,
+                info={**info, "q_hat": self.q_hat, "n_calibration": len(self.calibration)}))
         chosen = self.prediction_set(ctx)
         info = {
             "prediction_set": list(chosen),
@@ -133,7 +135,12 @@ class AskConformalPolicy(AskPolicy):
             _, u, _ = default_ask(x)
             ask = u > paced(x, 0.0 + DefaultRule().threshold)
             info["paced"] = True
-        return AskDecision(ask=ask, probability=None, info=info)
+        # the value the pacer ranks: how little of the distribution the top candidate holds
+        value = 1.0 - float(self.distribution(ctx).max()) if ctx.candidates else 1.0
+        return self.pacer.gate(ctx, AskDecision(ask=ask, probability=value, info=info))
+
+    def record(self, ctx: AskContext, decision: AskDecision, asked: bool, needed: bool) -> None:
+        self.pacer.observe(decision)
 
     # -- calibration --
     def record_labels(self, ctx: AskContext, labels: Sequence[bool]) -> None:
@@ -176,6 +183,7 @@ class AskConformalPolicy(AskPolicy):
             "q_hat": self.q_hat,
             "n_judged": self.n_judged,
             "n_covered": self.n_covered,
+            "pacer": self.pacer.state_dict(),
         }
 
     def load_state_dict(self, state: dict[str, Any]) -> None:
@@ -191,3 +199,4 @@ class AskConformalPolicy(AskPolicy):
             raise PolicyCheckpointError(f"{self.name} checkpoint: scores must lie in [0, 1]")
         self.calibration, self.pending, self.q_hat = calibration, pending, q_hat
         self.n_judged, self.n_covered = n_judged, n_covered
+        self.pacer.load_state_dict(state.get("pacer"))
