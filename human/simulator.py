@@ -26,10 +26,13 @@ re-using objects they just handled.
 intent within a day). ``w_trait``, ``trait_contrast`` and ``trait_partial`` are
 calibrated against the paper's trait-coherence figures by
 scripts/calibrate_person.py (with the profiles' trait population,
-scripts/person_traits.py); ``off_routine``, ``substitute_prob`` and the routine
-variation (:class:`human.routine.RoutineConfig`) keep the paper's temporal
-predictability (~0.79) and person identification while days differ
-(benchmarks/human_validity.py; docs/person_calibration.md).
+scripts/person_traits.py); ``off_routine`` and the routine variation
+(:class:`human.routine.RoutineConfig`) keep the paper's temporal predictability
+(~0.79) while days differ, and ``substitute_prob`` (same-category objects a slot
+admits) sets person identification from the task objects (paper 0.83), calibrated
+in step 5 of scripts/calibrate_person.py (benchmarks/human_validity.py;
+docs/person_calibration.md). ``object_preference`` weighs the profile's
+preferred objects and places in grounding.
 
 Answers (:meth:`SimulatedHuman.answer`) follow the paper's model by default, or
 :mod:`human.answers`' conversational model with patience (``answers=``).
@@ -118,7 +121,8 @@ class HumanConfig:
     day_noise: float = 0.6  # std of the per-day intent noise
     temperature: float = 1.0
     object_avoid: float = 0.8  # avoid weight for objects in retrieved tasks
-    substitute_prob: float = 0.175  # a slot admits same-category substitutes (day-to-day variety)
+    substitute_prob: float = 0.3  # a slot admits same-category substitutes (calibration step 5)
+    object_preference: float = 0.25  # weight of the profile's preferred objects and places
     memory: MemoryConfig = field(default_factory=MemoryConfig)
     routine: RoutineConfig = field(default_factory=RoutineConfig)
 
@@ -275,6 +279,7 @@ class SimulatedHuman:
         self._prefs = GroundingPrefs(
             profile.preferred_objects,
             profile.preferred_places,
+            preference_weight=self.config.object_preference,
             substitute_prob=self.config.substitute_prob,
         )
 

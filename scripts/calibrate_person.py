@@ -20,7 +20,8 @@ mismatched -0.497 in the paper) are set by these parts of the need model:
   persona and carry trait information of their own (they raise *aligned*);
 * ``day_noise``, ``off_routine`` and the routine variation: unstructured
   variation, which shrinks both figures and sets the day-to-day overlap and the
-  temporal predictability; ``substitute_prob`` sets the task identifiability.
+  temporal predictability; ``substitute_prob`` sets the task identifiability
+  (step 5).
 
 Procedure (deterministic; every number is reproducible from the seeds):
 
@@ -50,6 +51,7 @@ Procedure (deterministic; every number is reproducible from the seeds):
     .venv/bin/python scripts/calibrate_person.py                  # grid, check, sensitivity
     .venv/bin/python scripts/calibrate_person.py --skip-grid      # sensitivity at the defaults
     .venv/bin/python scripts/calibrate_person.py --ceiling        # how far mismatched can go
+    .venv/bin/python scripts/calibrate_person.py --task-id --workers 2   # step 5 (task id)
 
 4. *Ceiling* (``--ceiling``): how negative the mismatched figure can be at all.
    (a) Analytically, from the ten profiles alone: the most negative mismatched
@@ -62,6 +64,51 @@ Procedure (deterministic; every number is reproducible from the seeds):
    hobbies and tidiness; the profiles' anchors), on the shipped vocabulary and
    on a decorrelated one (:func:`decorrelated_vocabulary`), then the full
    protocol on the decorrelated one.
+
+5. *Task identifiability* (``--task-id``; run after steps 0-2, since it only
+   moves the object choice within a slot and leaves the intents nearly as they
+   are): person identification from the day's task objects (paper 0.830) is
+   set by ``substitute_prob``, the chance that a slot also admits objects of the
+   same category as its listed kinds. Each value of its grid (``TASK_ID_GRID``)
+   is run on the full protocol on every seed of ``--id-seeds`` (default 10-14,
+   held out from the validation seeds); the value chosen is the one whose mean
+   is closest to 0.830 among those whose other six figures hold their bounds on
+   every seed. Naming more parameters
+   (``--task-id substitute_prob,object_preference``) reports their sensitivity
+   too; only the first is chosen.
+
+   Result (seeds 10-14, 20 days; the grid run as ``--task-id`` in two parts,
+   ``--id-values`` 0.25,0.3,0.4 and the rest; each evaluation is deterministic):
+
+   ======  ========  =====  ==========================  ======================
+   value   id tasks  s.e.   per seed (10..14)           temporal acc / aligned
+   ======  ========  =====  ==========================  ======================
+   0.0     0.947     0.006  .967 .933 .950 .933 .950    0.801 / 0.319
+   0.175   0.860     0.018  .817 .833 .917 .850 .883    0.809 / 0.324
+   0.25    0.877     0.007  .900 .867 .867 .867 .883    0.811 / 0.323
+   0.3     0.843     0.011  .833 .850 .817 .883 .833    0.811 / 0.325
+   0.35    0.813     0.008  .800 .833 .800 .833 .800    0.809 / 0.324
+   0.4     0.810     0.008  .783 .817 .800 .833 .817    0.811 / 0.325
+   0.5     0.793     0.014  .767 .767 .783 .817 .833    0.811 / 0.326
+   0.75    0.767     0.031  .883 .767 .700 .733 .750    0.818 / 0.327
+   1.0     0.773     0.030  .783 .733 .717 .883 .750    0.820 / 0.326
+   ======  ========  =====  ==========================  ======================
+
+   Chosen: substitute_prob 0.3 (mean 0.843, the closest to 0.830; 0.35 gives
+   0.813). Every value keeps the other six figures in bound on every seed:
+   id intents 0.993-0.997, Big-Five std 0.978, temporal acc 0.801-0.820 and F1
+   0.792-0.812, aligned 0.319-0.327, mismatched -0.428 to -0.431; the per-hour
+   overlap rises 0.614 -> 0.645 and the set overlap 0.827 -> 0.850 from 0 to 1.
+   Sensitivity: task id falls by about 0.04 per 0.1 from 0 to 0.35
+   (0.947 -> 0.813) and flattens beyond 0.5 at about 0.77 (the category
+   substitutes are then always admitted, and what is left is which intents a
+   person does). Its seed-to-seed spread at one value (s.e. 0.01-0.02 of the
+   five-seed mean, one test day = 0.017) is as large as the step between
+   neighbouring grid values from 0.175 to 0.4, so neighbouring values are not
+   resolved (0.175 vs 0.25). At 0.3 one calibration seed of five (13) is at
+   0.883, above the per-seed bound 0.88. The profiles' preferred objects
+   (``object_preference``, 0 / 0.1 / 0.25 / 0.5) move it by noise only:
+   0.867 / 0.877 / 0.860 / 0.897, other six figures unchanged.
 
 The chosen values are then written by hand into :class:`human.simulator.HumanConfig`
 and ``scripts.person_traits.SHIPPED_RHO`` (the script prints them; ``python -m
@@ -111,6 +158,7 @@ STEP = {
     "day_noise": 0.3,
     "off_routine": 0.1,
     "substitute_prob": 0.1,
+    "object_preference": 0.25,
     "routine.slide_prob": 0.1,
     "routine.one_off_prob": 0.1,
 }
@@ -169,6 +217,75 @@ def sensitivity(config: HumanConfig, seed: int) -> None:
 
 
 _MAX = {"substitute_prob": 1.0, "routine.slide_prob": 1.0, "routine.one_off_prob": 1.0}
+
+TASK_ID = "person id from tasks (accuracy)"
+TASK_ID_GRID = {  # step 5: object-choice parameters (they leave the intents nearly as they are)
+    "substitute_prob": (0.0, 0.175, 0.25, 0.3, 0.35, 0.4, 0.5, 0.75, 1.0),
+    "object_preference": (0.0, 0.1, 0.25, 0.5),
+}
+
+
+def _evaluate_job(job: tuple[HumanConfig, int]) -> dict[str, float]:
+    config, seed = job
+    return evaluate(config, seed, progress=False)
+
+
+def evaluate_many(configs: list[HumanConfig], seeds: list[int], workers: int) -> list[list[dict]]:
+    """The full protocol for every config on every seed (``workers`` processes)."""
+    jobs = [(c, s) for c in configs for s in seeds]
+    if workers > 1:
+        import multiprocessing
+
+        with multiprocessing.get_context("fork").Pool(workers) as pool:
+            flat = pool.map(_evaluate_job, jobs, chunksize=1)
+    else:
+        flat = [_evaluate_job(j) for j in jobs]
+    return [flat[k * len(seeds) : (k + 1) * len(seeds)] for k in range(len(configs))]
+
+
+def task_id_search(config: HumanConfig, names: list[str], seeds: list[int], workers: int,
+                   values: tuple[float, ...] | None = None) -> HumanConfig:  # fmt: skip
+    """Step 5: task identifiability, one object-choice parameter at a time.
+
+    Each value of ``TASK_ID_GRID[name]`` is run on the full protocol on every seed; the
+    table gives every figure's mean (task id also per seed and its standard error) and
+    the slope of task id between neighbouring values. The value chosen is the
+    one whose mean task id is closest to the paper's, among those whose other six
+    figures hold their bounds on every seed; the first parameter of ``names`` is the
+    one calibrated, the others are reported (sensitivity only). ``values`` replaces
+    the grid of every parameter (to run part of it).
+    """
+    chosen = config
+    for n, name in enumerate(names):
+        grid = TASK_ID_GRID[name] if values is None else values
+        configs = [_set(config, name, v) for v in grid]
+        runs = evaluate_many(configs, seeds, workers)
+        print(f"\n5. {name} on seeds {seeds} (full protocol), mean over seeds:")
+        print(f"{'value':>6s}  {'id tasks':>8s} {'s.e.':>6s}  " + "  ".join(
+            f"{_short(k):>13s}" for k in SHOWN if k != TASK_ID)
+            + "  others hold   id tasks per seed")  # fmt: skip
+        rows = []
+        for v, figs in zip(grid, runs, strict=True):
+            ids = np.array([f[TASK_ID] for f in figs])
+            others = all(abs(f[k] - p) <= BOUND[k] for f in figs for k, p in PAPER.items()
+                         if k != TASK_ID)  # fmt: skip
+            se = float(ids.std(ddof=1) / np.sqrt(len(ids))) if len(ids) > 1 else float("nan")
+            rows.append((v, float(ids.mean()), others))
+            print(f"{v:6.3f}  {ids.mean():8.3f} {se:6.3f}  " + "  ".join(
+                f"{np.mean([f[k] for f in figs]):13.3f}" for k in SHOWN if k != TASK_ID
+            ) + f"  {'yes' if others else 'no ':11s}  " + " ".join(f"{x:.3f}" for x in ids),
+                  flush=True)  # fmt: skip
+        local = ", ".join(f"{a[0]:g}-{b[0]:g}: {(b[1] - a[1]) / (b[0] - a[0]):+.2f}"
+                          for a, b in itertools.pairwise(rows))  # fmt: skip
+        print(f"  d(id tasks)/d({name}) between neighbouring values: {local}")
+        ok = [r for r in rows if r[2]]
+        if n == 0 and ok:
+            v, mean, _ = min(ok, key=lambda r: (abs(r[1] - PAPER[TASK_ID]), r[0]))
+            chosen = _set(config, name, v)
+            print(f"  chosen: {name} = {v} (mean id tasks {mean:.3f}, paper {PAPER[TASK_ID]:.3f})")
+        elif n == 0:
+            print("  no value keeps the other six figures in bound; nothing chosen")
+    return chosen
 
 
 def _get(config: HumanConfig, name: str) -> float:
@@ -344,6 +461,13 @@ def population_search(config: HumanConfig, grid_seeds: list[int], cal_seeds: lis
     return rho, dataclasses.replace(config, trait_contrast=contrast)
 
 
+def _seeds(text: str) -> list[int]:
+    if "-" in text and "," not in text:
+        lo, hi = text.split("-")
+        return list(range(int(lo), int(hi) + 1))
+    return [int(s) for s in text.split(",")]
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--cal-seeds", default="10,11")
@@ -355,11 +479,25 @@ def main() -> None:
     parser.add_argument("--ceiling", action="store_true", help="only step 4 (the ceiling)")
     parser.add_argument("--population", action="store_true",
                         help="only step 0 (the trait population rho with trait_contrast)")
+    parser.add_argument("--task-id", nargs="?", const="substitute_prob",
+                        default=None, metavar="PARAMS",
+                        help="only step 5 (task identifiability): the first of the comma-separated "
+                        "parameters is calibrated, the others reported (default %(const)s)")
+    parser.add_argument("--id-seeds", default="10-14", help="seeds of step 5 (a range or a list)")
+    parser.add_argument("--id-values", default=None,
+                        help="comma-separated values instead of step 5's grid")
+    parser.add_argument("--workers", type=int, default=1, help="processes for step 5")
     args = parser.parse_args()
     seeds = [int(s) for s in args.cal_seeds.split(",")]
     config = HumanConfig()
     if args.ceiling:
         ceiling(config, seeds[0], args.days)
+        return
+    if args.task_id:
+        id_seeds = _seeds(args.id_seeds)
+        values = None if args.id_values is None else tuple(map(float, args.id_values.split(",")))
+        config = task_id_search(config, args.task_id.split(","), id_seeds, args.workers, values)
+        print(f"chosen: {_params(config)}")
         return
     if args.population:
         grid_seeds = [int(s) for s in args.grid_seeds.split(",")]

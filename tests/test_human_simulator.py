@@ -6,9 +6,16 @@ import dataclasses
 
 import numpy as np
 import pytest
-from pact_drake.human.grounding import TYPE1_TASKS, TYPE2_TASKS, SceneIndex, ground, is_reachable
+from pact_drake.human.grounding import (
+    TYPE1_TASKS,
+    TYPE2_TASKS,
+    GroundingPrefs,
+    SceneIndex,
+    ground,
+    is_reachable,
+)
 from pact_drake.human.profiles import load_profile, load_profiles
-from pact_drake.human.simulator import HOURS, GroundingFailure, SimulatedHuman
+from pact_drake.human.simulator import HOURS, GroundingFailure, HumanConfig, SimulatedHuman
 from pact_drake.human.vocabulary import load_vocabulary
 
 from pact_drake.catalog import list_scenes, load_scene
@@ -190,3 +197,21 @@ def test_same_intent_grounds_differently_in_different_scenes(scenes):
         assert tasks is not None
         groundings.add(tuple((t.object_kind, scene.receptacle(t.receptacle).name) for t in tasks))
     assert len(groundings) > 1
+
+
+def test_object_choice_parameters_reach_grounding(scenes):
+    """substitute_prob (task identifiability, calibrate_person step 5) and
+    object_preference are the person's; substitutes widen the kinds a slot draws."""
+    config = HumanConfig(substitute_prob=0.4, object_preference=0.1)
+    human = SimulatedHuman(load_profile("person_01"), 0, config=config)
+    assert (human._prefs.substitute_prob, human._prefs.preference_weight) == (0.4, 0.1)
+    spec = load_vocabulary().get("prepare_breakfast")
+    index = SceneIndex(scenes[0])
+
+    def kinds(p: float) -> set[str]:
+        prefs = GroundingPrefs(substitute_prob=p)
+        return {t.object_kind for s in range(40)
+                for t in ground(spec, PP, index, np.random.default_rng(s), prefs)}  # fmt: skip
+
+    narrow, wide = kinds(0.0), kinds(1.0)
+    assert narrow < wide
