@@ -79,7 +79,10 @@ class FetchIK:
             ik = InverseKinematics(self.plant, self.context, with_joint_limits=True)
             q = ik.q()
             prog = ik.get_mutable_prog()
-            prog.AddBoundingBoxConstraint(q_fixed[fixed], q_fixed[fixed], q[fixed])
+            # The fixed joints where q_fixed has them, inside their limits (a physics
+            # state may hold one a hair outside: the program would then be infeasible).
+            pinned = np.clip(q_fixed[fixed], m.lower[fixed], m.upper[fixed])
+            prog.AddBoundingBoxConstraint(pinned, pinned, q[fixed])
             p = X_WG.translation()
             tol = self.position_tolerance
             ik.AddPositionConstraint(
