@@ -6,7 +6,7 @@ people and needs of one seed are the same for all methods) and prints, per
 collaboration type and setting:
 
 * ``routine intent``: how often the true intent equals the person's true intent
-  at the same hour on the day before (a robot that only replays yesterday);
+  at the same hour on their previous day (a robot that only replays that day);
 * ``history ceiling``: the passive A_t of a robot that is *told the true intent*
   and predicts the remaining tasks as the most frequent task classes among the
   same person's earlier steps of that intent, the observed first task's class
@@ -66,7 +66,14 @@ def ceilings(records: list[StepRecord], substitutable: frozenset[str]) -> dict[s
         classes = [task_class(t, r.collaboration, r.scene, substitutable) for t in r.need.tasks]
         steps.append((r.person, r.day, r.hour, r.need.intent.id, classes))
     by_slot = {(p, d, h): i for p, d, h, i, _ in steps}
-    routine = [by_slot.get((p, d - 1, h)) == i for p, d, h, i, _ in steps if d > 0]
+    days: dict[str, list[int]] = defaultdict(list)
+    for p, d, _, _, _ in steps:
+        if d not in days[p]:
+            days[p].append(d)
+    previous = {(p, d): max((e for e in ds if e < d), default=None)
+                for p, ds in days.items() for d in ds}
+    routine = [by_slot.get((p, previous[(p, d)], h)) == i for p, d, h, i, _ in steps
+               if previous[(p, d)] is not None]
 
     def predicted(pool, first, n) -> list:
         counts = Counter(c for cs in pool for c in cs)
@@ -75,7 +82,7 @@ def ceilings(records: list[StepRecord], substitutable: frozenset[str]) -> dict[s
 
     history, hindsight = [], []
     for p, d, h, intent, classes in steps:
-        if d == 0:
+        if previous[(p, d)] is None:  # the person's first day: no history of them yet
             continue
         same = [(dd, hh, cs) for pp, dd, hh, ii, cs in steps if pp == p and ii == intent]
         remaining = sorted(classes[1:])

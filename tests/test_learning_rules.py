@@ -147,3 +147,27 @@ def test_pacer_spreads_the_budget_by_rank(catalog):
     assert restored.values == pacer.values
     restored.load_state_dict(None)  # a checkpoint from before pacing
     assert restored.values == {}
+
+
+# --- the predictability diagnostic ------------------------------------------------------
+def test_predictability_ceilings_of_a_repeating_and_a_varying_person():
+    from types import SimpleNamespace
+
+    from benchmarks.task_predictability import ceilings
+
+    def rec(person: str, day: int, hour: int, intent: str, receptacles: list[str]):
+        tasks = [_task(k, "kitchenware", r) for k, r in zip(("bowl", "plate", "pan"),
+                                                            receptacles, strict=True)]
+        need = SimpleNamespace(intent=SimpleNamespace(id=intent), tasks=tasks)
+        return SimpleNamespace(person=person, day=day, hour=hour, collaboration=1,
+                               scene="apartment", need=need)
+
+    same = ["dining_table", "dining_table", "dining_table"]
+    steady = [rec("p", d, 9, "lunch", same) for d in range(4)]
+    assert ceilings(steady, frozenset()) == {"routine": 1.0, "history": 1.0, "hindsight": 1.0}
+    # the person's remaining tasks go somewhere new every day: history cannot predict them
+    places = ["dining_table", "kitchen_counter", "coffee_table", "desk"]
+    varying = [rec("p", d, 9, "lunch", ["dining_table", places[d], places[(d + 1) % 4]])
+               for d in range(4)]
+    got = ceilings(varying, frozenset())
+    assert got["routine"] == 1.0 and got["history"] == 0.0
