@@ -44,6 +44,7 @@ from pact_drake.planners.grasp_geometry import (
     grasp_candidates,
     offset_pose,
     place_yaws,
+    side_grasp_faces,
     standoff_poses,
     top_grasp_fits,
     within_reach,
@@ -91,6 +92,9 @@ class GraspPlanner(ReleaseMixin, SlideMixin):
         self.skip_bases: list[np.ndarray] = []  # place standoffs not to use again
         # Circles (world xy, radius) a placement keeps clear (another object's grasp room).
         self.keep_away: tuple[tuple[np.ndarray, float], ...] = ()
+        # Placements only at yaws where one of the object's side grasps faces the place
+        # standoff (the object turned so it can be picked again in a side grasp).
+        self.side_grasp_facing = False
 
     # -------------------------------------------------------------- helpers
 
@@ -538,8 +542,12 @@ class GraspPlanner(ReleaseMixin, SlideMixin):
         modes = [mode for mode, use in (
             ("straight", rec.clearance is None or cand.is_side or cand.is_top),
             ("under", rec.clearance is not None and not cand.is_side)) if use]
+        sides = [c for c in grasp_candidates(self.world.kinds[
+            self.world.catalog.object(pick.object_id).kind]) if c.is_side]
         for yaw in place_yaws(cand, base[2], list(extra_yaws)):
             if fits is not None and not fits(p_WO, yaw):
+                continue
+            if self.side_grasp_facing and not side_grasp_faces(sides, yaw, base[2]):
                 continue
             X_WO = RigidTransform(RollPitchYaw(0, 0, yaw), p_WO)
             X_WG = X_WO.multiply(cand.X_OG)

@@ -39,7 +39,11 @@ SIDE_PAD_OVERLAP = 0.018  # a side grasp's pads overlap the object by at least t
 FLAT_HEIGHT = 2 * PAD_HALF_HEIGHT + 0.01  # objects lower than this are too flat for side grasps
 FLAT_TIP_CLEARANCE = 0.004  # fingertips this far above the support in a flat top grasp
 FINE_PADDING = 0.002  # finger padding against the scene while a flat grasp is near its support
-TILT_RAD = math.radians(40)  # a tilted flat grasp's approach, this far from straight down
+TILT_RAD = math.radians(40)  # a tilted grasp's approach, this far from straight down
+TILT_TIP_CLEARANCE = 0.016  # a low (not flat) object's tilted grasp: lowest pad corner this high
+PALM_HALF_SIZE = (0.05, 0.065, 0.03)  # the palm box (fetch.urdf), behind its face at PALM_OFFSET
+TURN_FACING = math.cos(math.radians(30))  # a turned object's side grasp: this near the heading
+TILT_PALM_MARGIN = 0.005  # a low object's tilted grasp is kept if the palm clears it by this
 
 
 @dataclass(frozen=True)
@@ -77,7 +81,8 @@ class GraspCandidate:
 
     @property
     def is_tilted(self) -> bool:
-        """A flat object's top grasp tilted by ``TILT_RAD`` (the wrist lower: under a board)."""
+        """A top grasp tilted by ``TILT_RAD`` (the wrist lower: under a board); a flat
+        object's, or a low one's whose top edge the tilted palm clears."""
         return self.name.startswith("tilt")
 
 
@@ -153,6 +158,7 @@ def grasp_candidates(kind: ObjectKind, *, clearance_margin: float = 0.015) -> li
             )
     if flat:  # too flat to pinch from the side; tilted top grasps too (under a board)
         return out + _tilted(kind, out)
+    tops = list(out)
     for yaw in yaws:
         # Side grasp from direction ``yaw``: fingers close across it.
         width = _width_across(kind, yaw + math.pi / 2)
@@ -180,18 +186,24 @@ def grasp_candidates(kind: ObjectKind, *, clearance_margin: float = 0.015) -> li
                 approach_O=-direction,
             )
         )
-    return out
+    # A low object (e.g. a toy car lying on a shelf's reach) also gets the tilted top
+    # grasps whose palm clears it: placed under a board after a top pick (see
+    # planners.pick_place) where a vertical hand finds no room.
+    return out + [c for c in _tilted(kind, tops, TILT_TIP_CLEARANCE)
+                  if _palm_clears(kind, c.X_OG, TILT_PALM_MARGIN)]
 
 
-def _tilted(kind: ObjectKind, tops: list[GraspCandidate]) -> list[GraspCandidate]:
-    """The flat top grasps tilted about the closing direction by ``TILT_RAD`` (one per
+def _tilted(kind: ObjectKind, tops: list[GraspCandidate],
+            tip: float = FLAT_TIP_CLEARANCE) -> list[GraspCandidate]:
+    """The top grasps tilted about the closing direction by ``TILT_RAD`` (one per
     yaw: the yaw set is closed under a half turn, so both tilts occur), the lowest pad
-    corner ``FLAT_TIP_CLEARANCE`` above the support: the wrist stays lower, so a flat
-    object under a shelf board can be pinched where a vertical hand has no room."""
+    corner ``tip`` above the support: the wrist stays lower, so an object under (or for)
+    a shelf board can be pinched where a vertical hand has no room. ``flat`` as the top
+    grasps (a flat object's are planned with the fine finger padding)."""
     h = float(kind.size[2])
     c, s = math.cos(TILT_RAD), math.sin(TILT_RAD)
     tilt = RotationMatrix.MakeYRotation(TILT_RAD)
-    z = -h / 2 + FLAT_TIP_CLEARANCE + PAD_HALF_LENGTH * c + PAD_HALF_HEIGHT * s
+    z = -h / 2 + tip + PAD_HALF_LENGTH * c + PAD_HALF_HEIGHT * s
     out = []
     for top in tops:
         degrees = int(top.name.split("_")[1])
@@ -200,9 +212,28 @@ def _tilted(kind: ObjectKind, tops: list[GraspCandidate]) -> list[GraspCandidate
             name=f"tilt_{degrees}",
             X_OG=RigidTransform(R, [0.0, 0.0, z]),
             half_width=top.half_width, open_half_gap=top.open_half_gap,
-            closed_half_gap=top.closed_half_gap, approach_O=np.array(R.col(0)), flat=True,
+            closed_half_gap=top.closed_half_gap, approach_O=np.array(R.col(0)), flat=top.flat,
         ))
     return out
+
+
+def _palm_clears(kind: ObjectKind, X_OG: RigidTransform, margin: float) -> bool:
+    """The palm box (``PALM_HALF_SIZE`` behind its face) at grasp ``X_OG`` keeps at least
+    ``margin`` off the object's bounding box (a separating axis of the two boxes, the
+    palm's grown by ``margin``)."""
+    R = X_OG.rotation().matrix()
+    centre = X_OG.translation() + R[:, 0] * -(PALM_OFFSET + PALM_HALF_SIZE[0])
+    half_palm = np.asarray(PALM_HALF_SIZE) + margin
+    half_obj = np.asarray(kind.size, float) / 2
+    axes = [np.eye(3)[i] for i in range(3)] + [R[:, j] for j in range(3)]
+    axes += [np.cross(np.eye(3)[i], R[:, j]) for i in range(3) for j in range(3)]
+    for a in axes:
+        if np.linalg.norm(a) < 1e-9:
+            continue
+        reach = float(np.abs(a) @ half_obj + np.abs(R.T @ a) @ half_palm)
+        if abs(float(centre @ a)) > reach:
+            return True
+    return False
 
 
 # ---- standoffs, reach and receptacles (no IK) ----------------------------------
@@ -321,6 +352,19 @@ def place_yaws(cand: GraspCandidate, forward_yaw: float, extra: list[float] = ()
         if all(abs(math.remainder(yaw - y, 2 * math.pi)) > 1e-3 for y in yaws):
             yaws.append(yaw)
     return yaws
+
+
+def side_grasp_faces(sides: list[GraspCandidate], yaw: float, heading: float) -> bool:
+    """One of the side grasps ``sides`` of an object at ``yaw`` (W) comes in within 30
+    degrees of a base heading ``heading`` (well inside the 60 degrees a pick allows:
+    an object set down turned so that it can be picked again in a side grasp)."""
+    c, s = math.cos(yaw), math.sin(yaw)
+    forward = np.array([math.cos(heading), math.sin(heading)])
+    for cand in sides:
+        a = cand.approach_O
+        if float(np.array([c * a[0] - s * a[1], s * a[0] + c * a[1]]) @ forward) >= TURN_FACING:
+            return True
+    return False
 
 
 def upright_error(X_WO: RigidTransform) -> float:

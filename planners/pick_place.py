@@ -31,7 +31,13 @@ its receptacle is what blocks it (the grasp is found with that neighbour taken
 away: a taller box a few centimetres beside it meets the palm), the robot first
 moves the neighbour aside on its receptacle, clear of the object's grasp room,
 then does the goal: both plans are found before anything moves, and the goal's
-``GoalPlan.prelude`` holds the move (the executor runs it first). Where no carry
+``GoalPlan.prelude`` holds the move (the executor runs it first). Where no neighbour
+is the cause and the target is a shelf (side grasps, or a top grasp with room under
+its board), the object is regrasped: set down again on its receptacle, turned so
+that a side grasp faces the standoff (``GraspPlanner.side_grasp_facing``), then the
+goal from there, the turn as the prelude. Where a top grasp finds no placement
+under the target's board, the goal is planned once more in a tilted grasp, for a
+flat object or a low one whose top edge the tilted palm clears. Where no carry
 posture straight ahead of the pick standoff is free (the person stands in front),
 the carry spots to either side are tried.
 
@@ -41,7 +47,6 @@ caller re-syncs it from the station afterwards.
 
 from __future__ import annotations
 
-import hashlib
 import time
 from dataclasses import dataclass, field, replace
 
@@ -52,13 +57,22 @@ from pact_drake.planners.collision import PlanningWorld
 from pact_drake.planners.config import PlanningConfig
 from pact_drake.planners.finger_padding import fine_fingers
 from pact_drake.planners.grasp import GraspFailure, GraspPlanner, PickPlan, PlacePlan
-from pact_drake.planners.grasp_geometry import GraspCandidate, footprint_radius
+from pact_drake.planners.grasp_geometry import GraspCandidate, grasp_candidates
 from pact_drake.planners.ompl_util import InvalidEndpoint, PlanningTimeout
+from pact_drake.planners.preludes import (
+    BLOCKER_GAP_M,
+    GRASP_ROOM_M,
+    MAX_BLOCKERS,
+    NoGrasp,
+    close_neighbours,
+    move_neighbour_first,
+    stable_hash,
+    turn_first,
+)
 from pact_drake.planners.retime import RetimeError
 from pydrake.math import RigidTransform, RollPitchYaw
 from pydrake.trajectories import PiecewisePolynomial
 
-from pact_drake.catalog import receptacle_under
 from pact_drake.fetch import FetchSpec, load_fetch_spec
 from pact_drake.world import Goal, SceneCatalog
 
@@ -72,12 +86,6 @@ CARRY_ASIDE_M = (-0.15, 0.15)
 PICK_RETRIES = 2  # other pick standoffs tried when the motion to one is not found
 PLACE_RETRIES = 2  # other placements tried when the motion to one's standoff is not found
 MAX_SUBSTITUTES = 2  # other receptacles of the target's kind and room tried for a placement
-# A neighbour standing this close (gap between the footprints' circles) may block every
-# grasp of an object; at most MAX_BLOCKERS of them, nearest first, are tried as the
-# one to move aside, and the moved one keeps GRASP_ROOM_M clear of the object's circle.
-BLOCKER_GAP_M = 0.08
-MAX_BLOCKERS = 2
-GRASP_ROOM_M = 0.08
 
 
 @dataclass
@@ -170,11 +178,6 @@ def rest_to_rest(q0: np.ndarray, q1: np.ndarray, duration: float) -> PiecewisePo
     return PiecewisePolynomial.CubicWithContinuousSecondDerivatives(
         [0.0, duration], np.column_stack([q0, q1]), zero, zero
     )
-
-
-def stable_hash(text: str) -> int:
-    """A process-independent 64-bit hash of ``text`` (seeds per goal key)."""
-    return int.from_bytes(hashlib.sha256(text.encode()).digest()[:8], "little")
 
 
 def check_goal(catalog: SceneCatalog, goal: Goal) -> None:
@@ -349,9 +352,11 @@ def plan_goal(
     try:
         try:
             return _plan_tilting(world, config, q, goal, int(seed), key, m)
-        except _NoGrasp as exc:
+        except NoGrasp as exc:
             # Every grasp met something: a neighbour standing close, moved aside first?
-            plan = _move_neighbour_first(world, config, q, goal, int(seed), key, m)
+            plan = move_neighbour_first(world, config, q, goal, int(seed), key, m, _plan_tilting)
+            if plan is None:  # or no grasp suits the shelf target: turn the object first?
+                plan = turn_first(world, config, q, goal, int(seed), key, m, _plan_tilting)
             if plan is None:
                 raise exc.failure from None
             return plan
@@ -368,100 +373,25 @@ def plan_goal(
 
 
 def _plan_tilting(w: PlanningWorld, cfg: PlanningConfig, q: np.ndarray, goal: Goal, seed: int,
-                  key: str, m: FetchSpec, keep_away: tuple = ()) -> GoalPlan:
-    """``_plan_goal``; where a flat object's top grasp found no placement under the
-    target's board, the goal once more, picked in a tilted grasp (the wrist lower)."""
+                  key: str, m: FetchSpec, keep_away: tuple = (),
+                  side_grasp_facing: bool = False) -> GoalPlan:
+    """``_plan_goal``; where a top grasp found no placement under the target's board,
+    the goal once more, picked in a tilted grasp (the wrist lower): a flat object's,
+    or a low one's (``grasp_candidates`` gives it tilted grasps where the palm clears it;
+    e.g. a toy car on a TV stand, no side grasp facing the robot, for a top shelf)."""
     X_WO = w.object_pose(goal.object_id)
     try:
-        return _plan_goal(w, cfg, q, goal, seed, key, m, keep_away=keep_away)
+        return _plan_goal(w, cfg, q, goal, seed, key, m, keep_away=keep_away,
+                          side_grasp_facing=side_grasp_facing)
     except _TopFoundNoPlace as exc:
         w.detach(X_WO)
         try:
             plan = _plan_goal(w, cfg, q, goal, seed, f"{key}/tilted", m, only_tilted=True,
-                              keep_away=keep_away)
-        except (GraspFailure, _NoGrasp):
+                              keep_away=keep_away, side_grasp_facing=side_grasp_facing)
+        except (GraspFailure, NoGrasp):
             raise exc.failure from None
         plan.notes.insert(0, f"picked in a tilted grasp ({exc.failure} in a top grasp)")
         return plan
-
-
-def _resting_on(world: PlanningWorld, object_id: str):
-    """The receptacle ``object_id`` rests on in the planning world (None: none)."""
-    kind = world.kinds[world.catalog.object(object_id).kind]
-    p = world.object_pose(object_id).translation()
-    return receptacle_under(world.catalog, tuple(p), kind.size[2] / 2, tol=0.05)
-
-
-def close_neighbours(world: PlanningWorld, object_id: str) -> list[str]:
-    """Objects on ``object_id``'s receptacle whose footprint circles come within
-    ``BLOCKER_GAP_M`` of its own, nearest first (at most ``MAX_BLOCKERS``)."""
-    rec = _resting_on(world, object_id)
-    if rec is None:
-        return []
-    kinds, catalog = world.kinds, world.catalog
-    p = world.object_pose(object_id).translation()
-    r = footprint_radius(kinds[catalog.object(object_id).kind])
-    near = []
-    for o in catalog.objects:
-        if o.id == object_id:
-            continue
-        p_o = world.object_pose(o.id).translation()
-        d = float(np.linalg.norm(p_o[:2] - p[:2]))
-        if d - r - footprint_radius(kinds[o.kind]) >= BLOCKER_GAP_M:
-            continue
-        on = _resting_on(world, o.id)
-        if on is not None and on.id == rec.id:
-            near.append((round(d, 6), o.id))
-    return [i for _, i in sorted(near)[:MAX_BLOCKERS]]
-
-
-def _move_neighbour_first(w: PlanningWorld, cfg: PlanningConfig, q: np.ndarray, goal: Goal,
-                          seed: int, key: str, m: FetchSpec) -> GoalPlan | None:
-    """Every grasp of the goal's object met the scene: where a close neighbour on its
-    receptacle is what blocks it (the object's grasp found with that neighbour taken
-    away), plan moving the neighbour aside on its receptacle (clear of the object's
-    grasp room), then the goal from there. The goal's plan carries the move as its
-    ``prelude`` and says so in its notes. None when no neighbour blocks or either plan
-    is not found (the planning world is then as it was)."""
-    target = w.catalog.receptacle(goal.receptacle)
-    poses = {o.id: w.object_pose(o.id) for o in w.catalog.objects}
-    p = poses[goal.object_id].translation()
-    room = footprint_radius(w.kinds[w.catalog.object(goal.object_id).kind]) + GRASP_ROOM_M
-    rng = np.random.default_rng(np.random.SeedSequence([seed, stable_hash(f"{key}/blockers")]))
-    for other in close_neighbours(w, goal.object_id):
-        with w.without_object(other):
-            try:
-                GraspPlanner(w, cfg, rng).plan_pick(goal.object_id, target=target)
-            except GraspFailure:
-                continue  # it is not (alone) what blocks the grasp
-        rec = _resting_on(w, other)
-        aside = Goal("pick_place", other, rec.id)
-        try:
-            prelude = _plan_tilting(w, cfg, q, aside, seed, f"{key}/aside:{other}", m,
-                                    keep_away=((p[:2], room),))
-            traj = prelude.segments[-1].trajectory
-            q_after = traj.value(traj.end_time()).ravel()
-            plan = _plan_tilting(w, cfg, q_after, goal, seed, key, m)
-        except (GraspFailure, _NoGrasp, PlanningTimeout, InvalidEndpoint, RetimeError):
-            _restore(w, poses)
-            continue
-        moved = prelude.place.X_WO.translation()
-        where = prelude.placed_goal.receptacle
-        plan.prelude = prelude
-        how = f" ({prelude.note})" if prelude.notes else ""
-        plan.notes.insert(0, (
-            f"moved '{other}' aside on '{where}' first, to ({moved[0]:.2f}, {moved[1]:.2f}){how}: "
-            f"every grasp of '{goal.object_id}' met it"))
-        return plan
-    return None
-
-
-def _restore(w: PlanningWorld, poses: dict[str, RigidTransform]) -> None:
-    """Put every object back at ``poses``, the hand empty."""
-    if w.held is not None:
-        w.detach(poses[w.held.object_id])
-    for object_id, X in poses.items():
-        w.set_object_pose(object_id, X)
 
 
 def _reach_pregrasp(out: _PlanBuilder, arm: ArmPlanner, base: BasePlanner, w: PlanningWorld,
@@ -497,16 +427,14 @@ def _reach_preplace(out: _PlanBuilder, arm: ArmPlanner, base: BasePlanner, m: Fe
     return out.arm(arm.follow(q, slide, f"{key}/insert"), q, "insert")
 
 
-class _NoGrasp(Exception):
-    """No grasp of the goal's object from any standoff (``failure``, reason no_ik)."""
-
-    def __init__(self, failure: GraspFailure) -> None:
-        self.failure = failure
-        super().__init__(str(failure))
+def _has_tilted(w: PlanningWorld, object_id: str) -> bool:
+    """The object's kind has tilted grasps (flat, or low with the palm clear)."""
+    kind = w.kinds[w.catalog.object(object_id).kind]
+    return any(c.is_tilted for c in grasp_candidates(kind))
 
 
 class _TopFoundNoPlace(Exception):
-    """A top grasp of a flat object found no placement under a board (``failure``)."""
+    """A top grasp found no placement under a board, the object has tilted grasps."""
 
     def __init__(self, failure: GraspFailure) -> None:
         self.failure = failure
@@ -516,10 +444,12 @@ class _TopFoundNoPlace(Exception):
 def _plan_goal(
     w: PlanningWorld, cfg: PlanningConfig, q: np.ndarray, goal: Goal, seed: int, key: str,
     m: FetchSpec, only_tilted: bool = False, keep_away: tuple = (),
+    side_grasp_facing: bool = False,
 ) -> GoalPlan:
     rng = np.random.default_rng(np.random.SeedSequence([seed, stable_hash(key)]))
     grasp = GraspPlanner(w, cfg, rng)
     grasp.keep_away = tuple(keep_away)
+    grasp.side_grasp_facing = side_grasp_facing
     arm = ArmPlanner(w, cfg, seed)
     base = BasePlanner(w, cfg, seed)
     out = _PlanBuilder(m, cfg)
@@ -536,7 +466,7 @@ def _plan_goal(
                                only_tilted=only_tilted)
     except GraspFailure as failure:
         if failure.reason == "no_ik" and not only_tilted:
-            raise _NoGrasp(failure) from failure
+            raise NoGrasp(failure) from failure
         raise
     timings["ik_s"] += grasp.ik.solve_time_s - ik0
     timings["pick_search_s"] = time.perf_counter() - t0
@@ -570,8 +500,8 @@ def _plan_goal(
     try:
         place, substitute = place_somewhere(grasp, pick, goal.receptacle, q_carry)
     except GraspFailure as failure:
-        if failure.reason == "no_ik" and pick.candidate.is_top and pick.candidate.flat \
-                and target.clearance is not None:
+        if failure.reason == "no_ik" and pick.candidate.is_top and target.clearance is not None \
+                and _has_tilted(w, goal.object_id):
             raise _TopFoundNoPlace(failure) from failure
         raise
     timings["ik_s"] += grasp.ik.solve_time_s - ik0
@@ -639,10 +569,13 @@ def plan_stow(
 
 
 __all__ = [
+    "BLOCKER_GAP_M",
     "CARRY_ASIDE_M",
     "CARRY_SPOTS",
     "GoalFailure",
     "GoalPlan",
+    "GRASP_ROOM_M",
+    "MAX_BLOCKERS",
     "Segment",
     "carry_posture",
     "check_goal",

@@ -26,6 +26,7 @@ from pact_drake.planners.grasp_geometry import (
     FLAT_TIP_CLEARANCE,
     PAD_HALF_LENGTH,
     TILT_RAD,
+    TILT_TIP_CLEARANCE,
     grasp_candidates,
 )
 from pact_drake.planners.pick_place import plan_goal, substitutes
@@ -86,6 +87,35 @@ def test_tall_objects_keep_their_grasps():
     for name in ("mug", "sugar_box", "plush_toy", "toothpaste"):
         cands = grasp_candidates(KINDS[name])
         assert not any(c.flat for c in cands) and any(not c.is_top for c in cands), name
+    for name in ("mug", "sugar_box", "plush_toy", "cracker_box", "book"):  # the palm meets them
+        assert not any(c.is_tilted for c in grasp_candidates(KINDS[name])), name
+
+
+@pytest.mark.parametrize("name", ("toy_car", "toy_block", "rubiks_cube"))
+def test_low_objects_get_tilted_top_grasps_the_palm_clear(name):
+    """A low (not flat) object also gets tilted top grasps, after its side grasps, the
+    lowest pad corner TILT_TIP_CLEARANCE above the support whatever the margin (the
+    station's welds agree with the planner), the palm box off the object's box."""
+    kind = KINDS[name]
+    everything = grasp_candidates(kind)
+    tilted = [c for c in everything if c.is_tilted]
+    assert tilted and everything[-len(tilted):] == tilted and not any(c.flat for c in tilted)
+    assert any(c.is_side for c in everything)
+    other = grasp_candidates(kind, clearance_margin=0.03)
+    assert [c.X_OG.GetAsMatrix4().tolist() for c in other if c.is_tilted] == [
+        c.X_OG.GetAsMatrix4().tolist() for c in tilted]
+    h, half = kind.size[2], np.asarray(kind.size) / 2
+    for c in tilted:
+        R, p = c.X_OG.rotation().matrix(), c.X_OG.translation()
+        corners = [p + R @ np.array([x, 0.0, z]) for x in (-PAD_HALF_LENGTH, PAD_HALF_LENGTH)
+                   for z in (-0.015, 0.015)]
+        assert min(q[2] for q in corners) == pytest.approx(-h / 2 + TILT_TIP_CLEARANCE)
+        assert -c.approach_O[2] == pytest.approx(np.cos(TILT_RAD))
+        # Points of the palm box (behind its face, 0.035 behind G) all stay out of the object.
+        g = np.linspace(-1, 1, 9)
+        palm = [p + R @ np.array([-0.085 + 0.05 * a, 0.065 * b, 0.03 * d])
+                for a in g for b in g for d in g]
+        assert all(np.any(np.abs(q) > half) for q in palm), c.name
 
 
 def test_fine_fingers_lowers_finger_scene_padding_and_restores_it(world):
@@ -283,3 +313,35 @@ def test_carry_posture_goes_aside_when_the_person_stands_in_front():
     assert outcome.success, f"{outcome.reason} {outcome.message}"
     assert any(n.startswith("carried to the robot's") for n in executor.last_plan.notes)
     assert executor.last_plan.prelude is None
+
+
+@pytest.mark.slow
+def test_a_low_object_picked_from_above_goes_under_a_board_in_a_tilted_grasp():
+    """The README default day: a toy car (4.5 cm, not flat) lying along the TV stand has
+    no side grasp facing the robot; picked from above, a vertical hand found no place
+    under the top pantry shelf's board (before: no_ik, "no collision-free placement").
+    The goal is planned once more with a tilted top grasp (the wrist lower)."""
+    executor, outcome = replay(_case("red_toy_car", "pantry_top"))
+    assert outcome.success, f"{outcome.reason} {outcome.message}"
+    plan = executor.last_plan
+    assert plan.pick.candidate.is_tilted and not plan.pick.candidate.flat
+    assert plan.notes[0].startswith("picked in a tilted grasp"), plan.notes
+    assert plan.place.insertion is not None and plan.substitute_receptacle is None
+
+
+@pytest.mark.slow
+def test_an_object_no_grasp_of_which_suits_the_shelf_is_turned_first():
+    """The README default day: a bleach bottle (25 cm) the person set down lengthwise on
+    the sink. Its side grasps come in along the counter, not from the robot, and a top
+    grasp leaves no room under the pantry board (before: no_ik, "no collision-free grasp
+    ... from any standoff"). The robot sets it down on the sink turned (a top grasp),
+    a side grasp facing it, then takes it to the shelf in that side grasp."""
+    case = _case("bleach_cleanser", "pantry_middle")
+    executor, outcome = replay(case)
+    assert outcome.success, f"{outcome.reason} {outcome.message}"
+    plan = executor.last_plan
+    assert plan.prelude is not None and plan.prelude.goal.object_id == "bleach_cleanser"
+    assert plan.prelude.placed_goal.receptacle == "kitchen_sink"
+    assert plan.prelude.pick.candidate.is_top and plan.pick.candidate.is_side
+    assert plan.notes[0].startswith("set 'bleach_cleanser' down on 'kitchen_sink' first")
+    assert plan.duration > plan.prelude.duration > 0
