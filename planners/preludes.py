@@ -97,17 +97,12 @@ def move_neighbour_first(w: PlanningWorld, cfg: PlanningConfig, q: np.ndarray, g
                 GraspPlanner(w, cfg, rng).plan_pick(goal.object_id, target=target)
             except GraspFailure:
                 continue  # it is not (alone) what blocks the grasp
-        rec = resting_on(w, other)
-        aside = Goal("pick_place", other, rec.id)
-        try:
-            prelude = plan_goal(w, cfg, q, aside, seed, f"{key}/aside:{other}", m,
-                                    keep_away=((p[:2], room),))
-            traj = prelude.segments[-1].trajectory
-            q_after = traj.value(traj.end_time()).ravel()
-            plan = plan_goal(w, cfg, q_after, goal, seed, key, m)
-        except (GraspFailure, NoGrasp, PlanningTimeout, InvalidEndpoint, RetimeError):
-            restore(w, poses)
+        aside = Goal("pick_place", other, resting_on(w, other).id)
+        found = _prelude_then_goal(w, cfg, q, goal, seed, key, m, plan_goal, poses, aside,
+                                   f"{key}/aside:{other}", keep_away=((p[:2], room),))
+        if found is None:
             continue
+        prelude, plan = found
         moved = prelude.place.X_WO.translation()
         where = prelude.placed_goal.receptacle
         plan.prelude = prelude
@@ -136,14 +131,11 @@ def turn_first(w: PlanningWorld, cfg: PlanningConfig, q: np.ndarray, goal: Goal,
         return None
     poses = {o.id: w.object_pose(o.id) for o in w.catalog.objects}
     turn = Goal("pick_place", goal.object_id, rec.id)
-    try:
-        prelude = plan_goal(w, cfg, q, turn, seed, f"{key}/turn", m, side_grasp_facing=True)
-        traj = prelude.segments[-1].trajectory
-        q_after = traj.value(traj.end_time()).ravel()
-        plan = plan_goal(w, cfg, q_after, goal, seed, key, m)
-    except (GraspFailure, NoGrasp, PlanningTimeout, InvalidEndpoint, RetimeError):
-        restore(w, poses)
+    found = _prelude_then_goal(w, cfg, q, goal, seed, key, m, plan_goal, poses, turn,
+                               f"{key}/turn", side_grasp_facing=True)
+    if found is None:
         return None
+    prelude, plan = found
     p = prelude.place.X_WO.translation()
     yaw = RollPitchYaw(prelude.place.X_WO.rotation()).yaw_angle()
     plan.prelude = prelude
@@ -153,6 +145,22 @@ def turn_first(w: PlanningWorld, cfg: PlanningConfig, q: np.ndarray, goal: Goal,
         f"at ({p[0]:.2f}, {p[1]:.2f}), picked in '{prelude.pick.candidate.name}': no grasp of "
         f"it for '{goal.receptacle}' faced the robot"))
     return plan
+
+
+def _prelude_then_goal(w: PlanningWorld, cfg: PlanningConfig, q: np.ndarray, goal: Goal,
+                       seed: int, key: str, m: FetchSpec, plan_goal,
+                       poses: dict[str, RigidTransform], first: Goal, first_key: str,
+                       **options):
+    """(prelude, goal plan): ``first`` planned with ``options``, then ``goal`` from where
+    its motion ends; None, with every object back at ``poses``, where either fails."""
+    try:
+        prelude = plan_goal(w, cfg, q, first, seed, first_key, m, **options)
+        traj = prelude.segments[-1].trajectory
+        q_after = traj.value(traj.end_time()).ravel()
+        return prelude, plan_goal(w, cfg, q_after, goal, seed, key, m)
+    except (GraspFailure, NoGrasp, PlanningTimeout, InvalidEndpoint, RetimeError):
+        restore(w, poses)
+        return None
 
 
 def restore(w: PlanningWorld, poses: dict[str, RigidTransform]) -> None:

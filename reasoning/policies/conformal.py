@@ -99,7 +99,9 @@ class AskConformalPolicy(AskPolicy):
 
     def prediction_set(self, ctx: AskContext) -> tuple[int, ...]:
         """Indices of the candidates with p >= 1 - q_hat."""
-        p = self.distribution(ctx)
+        return self._set_of(self.distribution(ctx))
+
+    def _set_of(self, p: np.ndarray) -> tuple[int, ...]:
         return tuple(int(i) for i in np.flatnonzero(p >= 1.0 - self.q_hat - 1e-12))
 
     @property
@@ -120,7 +122,8 @@ class AskConformalPolicy(AskPolicy):
             return self.pacer.gate(ctx, AskDecision(
                 ask=ask, probability=u,
                 info={**info, "q_hat": self.q_hat, "n_calibration": len(self.calibration)}))
-        chosen = self.prediction_set(ctx)
+        p = self.distribution(ctx)
+        chosen = self._set_of(p)
         info = {
             "prediction_set": list(chosen),
             "set_size": len(chosen),
@@ -136,7 +139,7 @@ class AskConformalPolicy(AskPolicy):
             ask = u > paced(x, 0.0 + DefaultRule().threshold)
             info["paced"] = True
         # the value the pacer ranks: how little of the distribution the top candidate holds
-        value = 1.0 - float(self.distribution(ctx).max()) if ctx.candidates else 1.0
+        value = 1.0 - float(p.max()) if p.size else 1.0
         return self.pacer.gate(ctx, AskDecision(ask=ask, probability=value, info=info))
 
     def record(self, ctx: AskContext, decision: AskDecision, asked: bool, needed: bool) -> None:
