@@ -45,11 +45,23 @@ def validate_clip(clip: MotionClip) -> None:
                          "place_time and place_position")
 
 
+_LAST_KEYFRAMES: list = [None, None, None]  # [clip, times, keys] of the last clip sampled
+
+
+def _keyframes(clip: MotionClip) -> tuple[np.ndarray, np.ndarray]:
+    """The clip's times and keyframe poses as arrays (the last clip's are reused: a
+    playing clip is sampled every physics step)."""
+    if _LAST_KEYFRAMES[0] is not clip:
+        keys = np.hstack([np.asarray(clip.pelvis, dtype=float),
+                          np.asarray(clip.joints, dtype=float)])
+        _LAST_KEYFRAMES[:] = [clip, np.asarray(clip.times, dtype=float), keys]
+    return _LAST_KEYFRAMES[1], _LAST_KEYFRAMES[2]
+
+
 def sample_clip(clip: MotionClip, t: float) -> np.ndarray:
     """The person pose at clip time ``t`` (clamped to the clip), keyframes linearly
     interpolated (yaw along the shorter way round)."""
-    times = np.asarray(clip.times, dtype=float)
-    keys = np.hstack([np.asarray(clip.pelvis, dtype=float), np.asarray(clip.joints, dtype=float)])
+    times, keys = _keyframes(clip)
     if t <= times[0] or len(times) == 1:
         return keys[0].copy()
     if t >= times[-1]:

@@ -34,6 +34,27 @@ from pact_drake.fetch import FetchSpec, load_fetch_spec
 UNTUCK_TORSO = 0.3  # torso height (m) before the arm leaves the tuck
 
 
+def monotone_torso(path: np.ndarray, is_valid, step: float) -> np.ndarray:
+    """``path`` (torso first, then the arm) with its torso moving monotonically from its
+    start to its end height, in proportion to the arm's progress, where that path is
+    collision-free (checked every ``step``); else ``path`` itself.
+
+    The torso is the slowest joint by far (0.1 m/s against 1.3-2.3 rad/s), but the
+    planner's metric weighs a metre of torso like a radian of arm: a shortcut path may
+    still take the torso up and down, and the timed motion then lasts several seconds
+    longer than its arm motion needs.
+    """
+    torso = path[:, 0]
+    if len(path) < 3 or np.abs(np.diff(torso)).sum() <= abs(torso[-1] - torso[0]) + 1e-9:
+        return path
+    progress = np.concatenate([[0.0], np.cumsum(np.abs(np.diff(path[:, 1:], axis=0)).max(axis=1))])
+    if progress[-1] <= 0:
+        return path
+    out = path.copy()
+    out[:, 0] = torso[0] + (torso[-1] - torso[0]) * progress / progress[-1]
+    return out if path_valid(out, is_valid, step) else path
+
+
 @dataclass
 class ArmPlan:
     path: np.ndarray  # (n, 8): torso + arm
@@ -134,7 +155,7 @@ class ArmPlanner:
             )
             if p is not None
         ]
-        path = shortcut(np.vstack(parts), valid, step / 2)
+        path = monotone_torso(shortcut(np.vstack(parts), valid, step / 2), valid, step / 2)
         timed = self.retime(path, covered_validity(path, valid, step / 4), name)
         return ArmPlan(path, timed, time.perf_counter() - started)
 

@@ -84,6 +84,7 @@ def test_none_and_kinematic_recognise_the_same(tmp_path, one_torch_thread):
     assert np.abs(sight.head).max() > 0.05  # the head moved
     assert sight.kp_visible.any() and PERSON_LABEL == 9000
     assert kin.last_watch.render_ms_per_frame > 0
+    assert not kin.camera.attached(st)  # out of the context after each first task
     assert meshcat.HasPath(CAMERA_PATH)
     logger.close()
     with open(logger.mcap_path, "rb") as f:

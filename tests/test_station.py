@@ -241,6 +241,11 @@ def test_sleeping_objects_stay_put_and_wake_near_hands():
     station.advance(1.0)
     np.testing.assert_allclose(station.object_pose(other.id).translation(), X.translation(),
                                atol=0.01)
+    # Sleep reads every object's position from q at once: the bodies' own poses, exactly.
+    sleep = station.sleep
+    read = sleep._positions(sleep._plant_context())
+    np.testing.assert_array_equal(read, [station.object_pose(oid).translation()
+                                         for oid, _, _ in sleep._bodies()])
 
 
 def test_sleep_off_simulates_everything():

@@ -182,6 +182,7 @@ class StationEmbodiment:
 
         self.station = build_assistance_station(scenario, before_build=before_build, **kwargs)
         self.camera = mounted[0]
+        self.camera.detach(self.station)  # images come from the camera's render context
         if self.logger is not None:
             self.logger.on_station(self.station)
         self._fetch_q0 = self.station.fetch_positions()

@@ -12,6 +12,13 @@ its ports ``head_camera_rgb``, ``head_camera_depth``, ``head_camera_label`` and
 :class:`HeadCamera` renders those images for a station and decides visibility from the
 label image: a point is seen when its pixel (or a neighbour) shows the thing it belongs
 to.
+
+A renderer in the station's context costs every physics step: SceneGraph pushes
+every moved geometry's pose into VTK on each pose update, which more than halved the
+real-time factor of a goal's execution (6.7 to 3.8). So the station's own context has
+no renderer (:meth:`HeadCamera.detach`, called on every image): images are rendered in
+a second context of the station's diagram, the camera's *render context*, which takes
+the station's time, the plant's positions and the person's command before each image.
 """
 
 from __future__ import annotations
@@ -66,14 +73,45 @@ class HeadCameraConfig:
 
 
 class HeadCamera:
-    """The mounted sensor; render with a station's context."""
+    """The mounted sensor. Images come from the camera's render context, synced from the
+    station's context before each one; the pose of the optical frame from the station's."""
 
-    def __init__(self, sensor: RgbdSensor, config: HeadCameraConfig) -> None:
+    def __init__(self, sensor: RgbdSensor, config: HeadCameraConfig, scene_graph) -> None:
         self.sensor = sensor
         self.config = config
+        self.scene_graph = scene_graph
+        self._render: tuple | None = None  # (station context, render context)
 
     def _ctx(self, station):
         return self.sensor.GetMyContextFromRoot(station.context)
+
+    def attached(self, station) -> bool:
+        """True while the station's own context holds the renderer (each physics step
+        then updates it); images detach it."""
+        context = self.scene_graph.GetMyContextFromRoot(station.context)
+        return self.scene_graph.HasRenderer(context, RENDERER)
+
+    def detach(self, station) -> None:
+        """Take the renderer out of the station's context (no-op if it is not there)."""
+        if self.attached(station):
+            context = self.scene_graph.GetMyMutableContextFromRoot(station.context)
+            self.scene_graph.RemoveRenderer(context, RENDERER)
+
+    def render_context(self, station):
+        """The render context (made on first use), synced to the station's state now:
+        time, the plant's positions (Fetch, objects) and the person's command."""
+        self.detach(station)
+        if self._render is None or self._render[0] is not station.context:
+            self._render = (station.context, station.diagram.CreateDefaultContext())
+        root = self._render[1]
+        root.SetTime(station.context.get_time())
+        plant = station.plant
+        plant.SetPositions(plant.GetMyMutableContextFromRoot(root),
+                           plant.GetPositions(station.plant_context()))
+        animator = station.animator
+        animator.set_command(animator.GetMyMutableContextFromRoot(root),
+                             animator.command(station.animator_context()))
+        return self.sensor.GetMyContextFromRoot(root)
 
     def X_WC(self, station) -> RigidTransform:
         """The optical frame's pose in W now."""
@@ -81,17 +119,17 @@ class HeadCamera:
 
     def label(self, station) -> np.ndarray:
         """(H, W) int label image now."""
-        img = self.sensor.label_image_output_port().Eval(self._ctx(station))
+        img = self.sensor.label_image_output_port().Eval(self.render_context(station))
         return np.array(img.data, copy=True).reshape(self.config.height, self.config.width)
 
     def depth(self, station) -> np.ndarray:
         """(H, W) float32 depth (m; inf beyond range) now."""
-        img = self.sensor.depth_image_32F_output_port().Eval(self._ctx(station))
+        img = self.sensor.depth_image_32F_output_port().Eval(self.render_context(station))
         return np.array(img.data, copy=True).reshape(self.config.height, self.config.width)
 
     def color(self, station) -> np.ndarray:
         """(H, W, 3) uint8 colour image now."""
-        img = self.sensor.color_image_output_port().Eval(self._ctx(station))
+        img = self.sensor.color_image_output_port().Eval(self.render_context(station))
         return np.array(img.data, copy=True).reshape(self.config.height, self.config.width,
                                                      -1)[..., :3]
 
@@ -152,7 +190,7 @@ def add_head_camera(builder, plant, scene_graph, animator, fetch,
                                   sensor.label_image_output_port(),
                                   sensor.body_pose_in_world_output_port()), strict=True):
         builder.ExportOutput(port, name)
-    return HeadCamera(sensor, cfg)
+    return HeadCamera(sensor, cfg, scene_graph)
 
 
 def png_bytes(rgb: np.ndarray) -> bytes:

@@ -107,6 +107,7 @@ class ObjectSleep:
         self.filters = filters
         self._body_geometries: dict = {}
         self._body_list: list | None = None  # built on first use
+        self._xyz_index: np.ndarray | None = None  # (N, 3) indices of the positions in q
         # Objects start resting exactly on their receptacles: asleep from the start.
         self._awake_since: dict[str, float] = {oid: -np.inf for oid in object_bodies}
 
@@ -149,8 +150,7 @@ class ObjectSleep:
         before = frozenset(asleep)
         radius, period = self.config.wake_radius, self.config.sleep_check_period
         bodies = self._bodies()
-        p_WO = np.array([self.plant.EvalBodyPoseInWorld(pc, body).translation()
-                         for _, _, body in bodies])
+        p_WO = self._positions(pc)
         # Each object's distance to its nearest wake point (the same arithmetic, row
         # by row, as one object at a time).
         nearest = np.min(np.linalg.norm(points[None, :, :] - p_WO[:, None, :], axis=2), axis=1)
@@ -177,6 +177,19 @@ class ObjectSleep:
             self._body_list = [(oid, index, self.plant.get_body(index))
                                for oid, index in self.object_bodies.items()]
         return self._body_list
+
+    def _positions(self, pc: Context) -> np.ndarray:
+        """(N, 3) object origins in W, in ``_bodies()`` order: a free body's q holds its
+        quaternion then its position in W, so one read of q gives them all (exactly what
+        ``EvalBodyPoseInWorld`` gives, without the call per object)."""
+        if self._xyz_index is None:
+            starts = []
+            for object_id, _, body in self._bodies():
+                if not body.is_floating_base_body():
+                    raise ValueError(f"object '{object_id}' is not a free body")
+                starts.append(body.floating_positions_start() + 4)
+            self._xyz_index = np.asarray(starts)[:, None] + np.arange(3)[None, :]
+        return self.plant.GetPositions(pc)[self._xyz_index]
 
     def _set_sleeping(self, asleep: frozenset) -> None:
         """Support ``asleep`` bodies against gravity and filter their contacts.

@@ -431,6 +431,8 @@ class Station:
             self.simulator.AdvanceTo(min(now + dt, t_end))
         if carried is not None and not placed:
             self._set_down(clip)
+        # Hold the clip's last pose: the same pose, without sampling the clip every step.
+        self.set_person_pose(self.person_pose())
         self.advance(self.config.settle_seconds)
         self.simulator.set_target_realtime_rate(0.0)
 
