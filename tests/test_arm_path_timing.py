@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import numpy as np
-
 from pact_drake.planners.arm_planner import monotone_torso
 from pact_drake.planners.retime import retime_path
 
