@@ -15,7 +15,7 @@ to.
 
 A renderer in the station's context costs every physics step: SceneGraph pushes
 every moved geometry's pose into VTK on each pose update, which more than halved the
-real-time factor of a goal's execution (6.7 to 3.8). So the station's own context has
+real-time factor of a goal's execution (6.3 to 3.8). So the station's own context has
 no renderer (:meth:`HeadCamera.detach`, called on every image): images are rendered in
 a second context of the station's diagram, the camera's *render context*, which takes
 the station's time, the plant's positions and the person's command before each image.
