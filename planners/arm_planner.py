@@ -13,6 +13,7 @@ motion.
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -34,7 +35,8 @@ from pact_drake.fetch import FetchSpec, load_fetch_spec
 UNTUCK_TORSO = 0.3  # torso height (m) before the arm leaves the tuck
 
 
-def monotone_torso(path: np.ndarray, is_valid, step: float) -> np.ndarray:
+def monotone_torso(path: np.ndarray, is_valid: Callable[[np.ndarray], bool], step: float
+                   ) -> np.ndarray:
     """``path`` (torso first, then the arm) with its torso moving monotonically from its
     start to its end height, in proportion to the arm's progress, where that path is
     collision-free (checked every ``step``); else ``path`` itself.

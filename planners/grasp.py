@@ -543,7 +543,8 @@ class GraspPlanner(ReleaseMixin, SlideMixin):
             ("straight", rec.clearance is None or cand.is_side or cand.is_top),
             ("under", rec.clearance is not None and not cand.is_side)) if use]
         sides = [c for c in grasp_candidates(self.world.kinds[
-            self.world.catalog.object(pick.object_id).kind]) if c.is_side]
+            self.world.catalog.object(pick.object_id).kind]) if c.is_side] \
+            if self.side_grasp_facing else []
         for yaw in place_yaws(cand, base[2], list(extra_yaws)):
             if fits is not None and not fits(p_WO, yaw):
                 continue
