@@ -65,6 +65,22 @@ def test_settings_come_from_the_environment(monkeypatch):
         make_backend("nope")
 
 
+def test_llama_threads_come_from_the_environment(monkeypatch):
+    from pact_drake.reasoning.backends.llama_cpp_backend import LlamaCppConfig
+    from pact_drake.reasoning.backends.server import LlamaServer, ServerConfig
+
+    monkeypatch.delenv("PACT_LLM_THREADS", raising=False)
+    assert ServerConfig().n_threads == 2 and LlamaCppConfig().n_threads == 2
+    monkeypatch.setenv("PACT_LLM_THREADS", "1")
+    assert ServerConfig().n_threads == 1 and LlamaCppConfig().n_threads == 1
+    assert ServerConfig(n_threads=3).n_threads == 3  # an explicit value wins
+    args = LlamaServer(model_path="model.gguf", port=free_port()).command()
+    assert args[args.index("--n_threads") + 1] == "1"
+    monkeypatch.setenv("PACT_LLM_THREADS", "many")
+    with pytest.raises(ValueError, match="PACT_LLM_THREADS='many'"):
+        ServerConfig()
+
+
 def test_cache_modes_are_checked(tmp_path):
     with pytest.raises(ValueError, match="mode"):
         CachedBackend(None, tmp_path, "write_only", model_id="m")

@@ -13,11 +13,14 @@ import pytest
 from PIL import Image
 
 from pact_drake.logs.episode_logger import LoggingConfig
-from pact_drake.logs.render import RenderError, image_stats, render_html
+from pact_drake.logs.render import RenderConfig, RenderError, image_stats, render_html
 from tests.fixtures.logged_steps import STEP, hand_record, logged_step, scenario
 
 needs_chromium = pytest.mark.skipif(shutil.which("chromium") is None,
                                     reason="chromium is not installed (apt-get install chromium)")
+# SwiftShader draws every virtual frame on the CPU: ~15 s a shot on idle cores, minutes on a
+# loaded machine. The tests are about what is drawn, so they allow far more than the default.
+SHOT = RenderConfig(timeout_s=900.0)
 
 
 def test_image_stats_tell_blank_from_busy(tmp_path):
@@ -66,7 +69,7 @@ def test_step_recording_renders_the_scene(recorded_run, tmp_path):
     _, logger = recorded_run
     (html,) = logger.recordings
     assert html.name == f"step_{STEP:04d}.html" and html.stat().st_size > 100_000
-    shot = render_html(html, tmp_path / "step.png")
+    shot = render_html(html, tmp_path / "step.png", SHOT)
     stats = image_stats(shot)
     assert (stats.width, stats.height) == (1024, 768)
     assert stats.not_blank(min_std=10, min_colors=200), stats
@@ -79,7 +82,7 @@ def test_step_recording_renders_the_scene(recorded_run, tmp_path):
     frame_camera(meshcat, load_scene(scenario().station.scene))
     empty = tmp_path / "empty.html"
     empty.write_text(meshcat.StaticHtml())
-    empty_shot = render_html(empty, tmp_path / "empty.png")
+    empty_shot = render_html(empty, tmp_path / "empty.png", SHOT)
     assert _mean_abs_diff(shot, empty_shot) > 8.0
 
 
@@ -102,7 +105,7 @@ def test_view_lists_the_run_and_replays_the_mcap(recorded_run, tmp_path, capsys)
     assert view_command(parser.parse_args([str(rd.path), "--step", str(STEP),
                                            "--html", str(html)])) == 0
     assert "replayed" in capsys.readouterr().out
-    stats = image_stats(render_html(html, tmp_path / "replay.png"))
+    stats = image_stats(render_html(html, tmp_path / "replay.png", SHOT))
     assert stats.not_blank(min_std=10, min_colors=200), stats
 
 

@@ -29,9 +29,9 @@ from pact_drake.world import Stage
 from tests.fixtures.llm_server import llm_server, run_day, synthetic_day  # noqa: F401
 
 N_DECISIONS = int(os.environ.get("PACT_LLM_TEST_DECISIONS", "24"))
-# Multi-step policies (5-19 calls a decision) run the first 4 hours of the day by default
-# to keep the LLM tests near 8 minutes on 2 cores; set 24 for the whole day.
-N_MULTI_DECISIONS = int(os.environ.get("PACT_LLM_TEST_MULTI_DECISIONS", "24"))
+# Multi-step policies (5-19 calls a decision) run the first 8 decisions (4 hours, both
+# stages) by default: a whole day of UoT takes ~2.5 min on idle cores. Set 24 for the day.
+N_MULTI_DECISIONS = int(os.environ.get("PACT_LLM_TEST_MULTI_DECISIONS", "8"))
 # Small answers keep a day of 19-call UoT decisions within a few minutes on 2 cores.
 TEST_CONFIG = PromptingConfig(decision_max_tokens=16, step_max_tokens=24, score_max_tokens=3)
 
