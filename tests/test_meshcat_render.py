@@ -20,7 +20,7 @@ needs_chromium = pytest.mark.skipif(shutil.which("chromium") is None,
                                     reason="chromium is not installed (apt-get install chromium)")
 # SwiftShader draws every virtual frame on the CPU: ~15 s a shot on idle cores, minutes on a
 # loaded machine. The tests are about what is drawn, so they allow far more than the default.
-SHOT = RenderConfig(timeout_s=900.0)
+SHOT = RenderConfig(timeout_s=500.0)
 
 
 def test_image_stats_tell_blank_from_busy(tmp_path):
