@@ -198,23 +198,42 @@ def test_a_sweep_on_two_ray_nodes_matches_spawn_workers(cluster, spawn_sweep, tm
     _same_records(out, spawn_sweep)
 
 
-def test_a_lost_node_is_retried_and_the_sweep_finishes(cluster, spawn_sweep, tmp_path):
-    out = tmp_path / "ray_lost"
+def _complete(run: Path) -> bool:
+    with contextlib.suppress(OSError, ValueError):
+        return json.loads((run / "meta.json").read_text()).get("status") == "complete"
+    return False
+
+
+def _sweep_losing_node_1(cluster, out: Path) -> str | None:
+    """Run the sweep and kill node 1 once both episodes are past their first checkpoint and
+    neither has finished; the driver's output, or None where an episode finished first."""
     driver = _benchmark(out, "--ray-address", cluster.address, env=cluster.env)
     try:
         deadline = time.monotonic() + 600
-        # both episodes under way (one per node, one CPU each) and past their first
-        # checkpoint: then the node dies
         while not all((out / n / "checkpoint").exists() for n in RUN_NAMES):
             assert driver.poll() is None, driver.communicate()[0][-4000:]
             assert time.monotonic() < deadline, "the episodes never started"
-            time.sleep(0.5)
+            time.sleep(0.1)
+        if any(_complete(out / n) for n in RUN_NAMES):
+            return None  # on a loaded machine one episode can finish before the other starts
         killed = cluster.kill_node(1)
         assert len(killed) >= 3, killed  # ray start, its raylet and at least one worker
-        text = _finish(driver)
+        return _finish(driver)
     finally:
         if driver.poll() is None:
             driver.kill()
+            driver.communicate()
+
+
+def test_a_lost_node_is_retried_and_the_sweep_finishes(cluster, spawn_sweep, tmp_path):
+    for attempt in range(3):
+        out = tmp_path / f"ray_lost{attempt}"
+        text = _sweep_losing_node_1(cluster, out)
+        if text is not None:
+            break
+    else:
+        pytest.fail("in 3 sweeps an episode always finished before the other passed its first "
+                    "checkpoint: the node was never lost mid-episode")
     index = json.loads((out / "sweep.json").read_text())
     assert [e["error"] for e in index] == [None, None], text[-4000:]
     assert len({e["node"] for e in index}) == 1  # the lost episode finished on the head
