@@ -9,7 +9,7 @@ import time
 
 import pytest
 
-from pact_drake.logs.render import run_watched, session_cpu_s
+from pact_drake.logs.render import RenderConfig, run_watched, session_cpu_s
 
 pytestmark = pytest.mark.skipif(not os.path.isdir("/proc"), reason="needs Linux /proc")
 
@@ -64,3 +64,9 @@ def test_session_cpu_counts_this_process_session():
     here = session_cpu_s(os.getsid(0))
     assert here is not None and here > 0
     assert session_cpu_s(2**22 + 12345) == 0  # no such session
+
+
+def test_a_render_needs_at_least_one_attempt():
+    with pytest.raises(ValueError, match="attempts=0"):
+        RenderConfig(attempts=0)
+    assert RenderConfig().attempts == 3

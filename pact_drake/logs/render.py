@@ -4,8 +4,9 @@
 profile directory and a short virtual-time budget (a step recording's picture at 300 ms
 matches the one at 3000 ms within 0.11 grey levels on average). Headless
 Chromium 156 sometimes deadlocks before it writes the screenshot (its processes sit idle
-for good); the run is watched, and a browser whose process group has used no CPU for
-``stall_s`` is killed, with all its children, and started again with a fresh profile.
+for good); the run is watched, and a browser whose processes together used under 5% of a
+core for ``stall_s`` is killed, with every process of its session, and started again with a
+fresh profile.
 :func:`image_stats` says whether a PNG shows something (standard deviation and number of
 distinct colours of its pixels).
 """
@@ -54,6 +55,10 @@ class RenderConfig:
     stall_s: float = 30.0
     attempts: int = 3
     use_gl: str = "swiftshader"
+
+    def __post_init__(self) -> None:
+        if self.attempts < 1:
+            raise ValueError(f"RenderConfig.attempts={self.attempts}: at least 1 run is needed")
 
 
 def chromium_path() -> str | None:
@@ -109,7 +114,7 @@ def render_html(html: str | Path, png: str | Path, config: RenderConfig | None =
             raise RenderError(f"chromium wrote no screenshot of {html} (exit {run.returncode}): "
                               + " | ".join(run.log_tail))
         return png
-    raise AssertionError("unreachable")
+    raise AssertionError("unreachable: every attempt returns or raises")
 
 
 @dataclass(frozen=True)
