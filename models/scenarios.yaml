@@ -8,7 +8,7 @@ default: &default
   random_seed: 0
   station:
     scene: apartment
-    time_step: 0.01
+    time_step: 0.02
     contact_model: point
     discrete_contact_approximation: sap
   episode:

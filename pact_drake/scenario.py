@@ -50,7 +50,10 @@ class StationConfig:
     Attributes:
         scene: scene name under ``models/scenes`` (``pact-drake scenes`` lists them) or a
             scene YAML file (checked against the scene rules on load).
-        time_step: discrete MultibodyPlant step (s).
+        time_step: discrete MultibodyPlant step (s). 0.02 s: on the execution regression
+            table (``benchmarks/physics_step.py``) it places every object where 0.01 s and
+            0.005 s do (within 0.1 mm of their median offset from kinematic fidelity), with
+            PD tracking errors about a third larger, in about half the wall time.
         contact_model: ``point`` (fast, the default) or ``hydroelastic_with_fallback``.
         discrete_contact_approximation: ``sap`` (default), ``tamsi``, ``similar`` or ``lagged``.
         object_friction: Coulomb friction of movable objects and surfaces.
@@ -77,7 +80,7 @@ class StationConfig:
     """
 
     scene: str = "apartment"
-    time_step: float = 0.01
+    time_step: float = 0.02
     contact_model: str = "point"
     discrete_contact_approximation: str = "sap"
     object_friction: float = 0.8
