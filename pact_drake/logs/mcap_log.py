@@ -421,6 +421,12 @@ class McapLog:
         self._add(topic, self._proto_channel(topic, message), message.SerializeToString(),
                   log_time_ns)
 
+    def write_serialized(self, topic: str, message_type: type, data: bytes,
+                         log_time_ns: int) -> None:
+        """Write ``data``, an already serialised ``message_type`` (a Foxglove schema), on
+        ``topic`` (pact_drake.logs.tf_encoding builds ``/tf`` this way)."""
+        self._add(topic, self._proto_channel(topic, message_type()), data, log_time_ns)
+
     def write_json(self, topic: str, payload: Any, log_time_ns: int) -> None:
         """Write ``payload`` (dataclasses allowed: world.to_jsonable) as JSON on ``topic``.
 

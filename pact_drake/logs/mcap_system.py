@@ -24,6 +24,7 @@ import time
 from collections.abc import Callable, Mapping
 
 import numpy as np
+from foxglove_schemas_protobuf.FrameTransforms_pb2 import FrameTransforms
 from pydrake.common.value import AbstractValue
 from pydrake.geometry import (
     Box,
@@ -50,10 +51,10 @@ from pact_drake.logs.mcap_log import (
     SimClock,
     Topics,
     frame_transforms,
-    frame_transforms_arrays,
     joint_states,
     scene_entity,
 )
+from pact_drake.logs.tf_encoding import FrameTransformsEncoder
 from pact_drake.world import HUMANOID_JOINTS
 
 PERSON_PREFIX = "humanoid"
@@ -218,6 +219,7 @@ class McapStreamSystem(LeafSystem):
         self._tick = 0
         self._last_write = {"tf": -np.inf, "joints": -np.inf}  # context times written
         self.busy_s = 0.0  # wall time spent writing (for the overhead benchmark)
+        self._tf_encoders: dict[tuple[str, ...], FrameTransformsEncoder] = {}
         self.DeclarePeriodicPublishEvent(self._period(), 0.0, self._on_publish)
         self.DeclareForcedPublishEvent(self._on_forced_publish)
 
@@ -279,7 +281,11 @@ class McapStreamSystem(LeafSystem):
                     names.append(person_frame_name(link))
                     transforms.append(X_WL)
             p, q = poses_of(transforms)
-            self.log.write_proto(Topics.TF, frame_transforms_arrays(names, p, q, t_ns), t_ns)
+            encoder = self._tf_encoders.get(tuple(names))
+            if encoder is None:
+                encoder = self._tf_encoders[tuple(names)] = FrameTransformsEncoder(names,
+                                                                                   WORLD_FRAME)
+            self.log.write_serialized(Topics.TF, FrameTransforms, encoder.encode(p, q, t_ns), t_ns)
             if static and self._static:
                 fixed = {name: pose_of(X[i]) for i, name in self._static}
                 self.log.write_proto(Topics.TF_STATIC, frame_transforms(fixed, t_ns), t_ns)
