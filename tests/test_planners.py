@@ -257,7 +257,10 @@ def test_batched_validity_checks_whole_edges_and_finds_a_clear_path():
         path = plan_path(
             lower=np.full(2, -1.0), upper=np.full(2, 1.0), is_valid=single,
             start=np.array([-0.9, 0.0]), goals=[np.array([0.0, 0.5])], planner=planner,
-            time_limit_s=1.0, edge_step=0.01, seed=3, name="ring, batched",
+            # A check budget ends the search, so loaded cores cannot fail it; the
+            # wall-clock limit only caps a pathological solve.
+            time_limit_s=60.0, edge_step=0.01, seed=3, name="ring, batched",
+            check_budget=20_000,
         )
         assert len(batches) > 10 and max(batches) > 1, planner
         np.testing.assert_array_equal(path[-1], [0.0, 0.5])
