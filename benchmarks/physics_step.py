@@ -54,7 +54,6 @@ class TrackingMonitor:
         self.arm_err = 0.0
         self.base_err = 0.0
         self.lateral = 0.0
-        self.steps = 0
 
     def __call__(self, _context):
         from pydrake.systems.framework import EventStatus
@@ -68,7 +67,6 @@ class TrackingMonitor:
         if np.any(np.abs(v_d[self.base]) > 1e-9):  # a base drive is commanded
             _, lat = body_velocity(q[self.base[2]], v[self.base[0]], v[self.base[1]])
             self.lateral = max(self.lateral, abs(float(lat)))
-        self.steps += 1
         return EventStatus.Succeeded()
 
 

@@ -281,10 +281,10 @@ class McapStreamSystem(LeafSystem):
                     names.append(person_frame_name(link))
                     transforms.append(X_WL)
             p, q = poses_of(transforms)
-            encoder = self._tf_encoders.get(tuple(names))
+            frames = tuple(names)
+            encoder = self._tf_encoders.get(frames)
             if encoder is None:
-                encoder = self._tf_encoders[tuple(names)] = FrameTransformsEncoder(names,
-                                                                                   WORLD_FRAME)
+                encoder = self._tf_encoders[frames] = FrameTransformsEncoder(frames, WORLD_FRAME)
             self.log.write_serialized(Topics.TF, FrameTransforms, encoder.encode(p, q, t_ns), t_ns)
             if static and self._static:
                 fixed = {name: pose_of(X[i]) for i, name in self._static}

@@ -80,6 +80,11 @@ def _numbers_layout() -> tuple[np.dtype, dict[str, int]]:
 
 
 _LAYOUT, _CONSTANTS = _numbers_layout()
+# Keys written on every tick, from the descriptors once.
+_TRANSFORM_KEY = _key(_number(FrameTransforms, "transforms"), _LEN)
+_TIMESTAMP_FIELD = _number(FrameTransform, "timestamp")
+_SECONDS_KEY = _key(_number(Timestamp, "seconds"), _VARINT)
+_NANOS_KEY = _key(_number(Timestamp, "nanos"), _VARINT)
 
 
 class FrameTransformsEncoder:
@@ -112,8 +117,8 @@ class FrameTransformsEncoder:
         stamp = self._timestamp(log_time_ns)
         heads = self._heads.get(len(stamp))
         if heads is None:  # the key and length of each FrameTransform
-            key = _key(_number(FrameTransforms, "transforms"), _LEN)
-            heads = [key + _varint(len(stamp) + len(names) + size) for names in self._names]
+            heads = [_TRANSFORM_KEY + _varint(len(stamp) + len(names) + size)
+                     for names in self._names]
             self._heads[len(stamp)] = heads
         parts = []
         for i, (head, names) in enumerate(zip(heads, self._names, strict=True)):
@@ -125,10 +130,10 @@ class FrameTransformsEncoder:
         seconds, nanos = divmod(int(log_time_ns), NS_PER_S)
         payload = b""
         if seconds:
-            payload += _key(_number(Timestamp, "seconds"), _VARINT) + _varint(seconds)
+            payload += _SECONDS_KEY + _varint(seconds)
         if nanos:
-            payload += _key(_number(Timestamp, "nanos"), _VARINT) + _varint(nanos)
-        return _length_delimited(_number(FrameTransform, "timestamp"), payload)
+            payload += _NANOS_KEY + _varint(nanos)
+        return _length_delimited(_TIMESTAMP_FIELD, payload)
 
 
 __all__ = ["FrameTransformsEncoder"]
