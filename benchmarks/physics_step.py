@@ -70,8 +70,10 @@ class TrackingMonitor:
         return EventStatus.Succeeded()
 
 
-def run_table(time_step: float | None, fidelity: str, progress) -> dict:
-    """Every table goal at ``fidelity``; final positions per goal, tracking, wall times."""
+def run_table(time_step: float | None, fidelity: str, progress,
+              extra: tuple[str, ...] = ()) -> dict:
+    """Every table goal at ``fidelity``; final positions per goal, tracking, wall times.
+    ``extra``: scenario overrides (``key=value``) applied after the step's."""
     finals, successes = {}, {}
     arm_err = base_err = lateral = 0.0
     sim_wall = sim_s = 0.0
@@ -79,6 +81,7 @@ def run_table(time_step: float | None, fidelity: str, progress) -> dict:
         overrides = [f"station.scene={scene}"]
         if time_step is not None:
             overrides.append(f"station.time_step={time_step}")
+        overrides.extend(extra)
         scenario = load_scenario("default", overrides)
         station = build_assistance_station(scenario)
         executor = AssistanceExecutor(station, scenario.planning, SEED, fidelity)
@@ -116,10 +119,10 @@ def _time_advances(station) -> list[float]:
     return cell
 
 
-def resting_drift(time_step: float, seconds: float) -> float:
+def resting_drift(time_step: float, seconds: float, extra: tuple[str, ...] = ()) -> float:
     """Largest object drift (m) over ``seconds`` with every object awake (sleep off)."""
     scenario = load_scenario("default", [f"station.time_step={time_step}",
-                                         "station.sleep_resting_objects=false"])
+                                         "station.sleep_resting_objects=false", *extra])
     station = build_assistance_station(scenario)
     station.advance(0.5)  # the first contacts form
     before = {oid: station.object_pose(oid).translation().copy() for oid in station.object_ids()}
@@ -132,13 +135,17 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--steps", type=float, nargs="+", default=[0.005, 0.01, 0.02, 0.03])
     parser.add_argument("--rest-s", type=float, default=3.0)
+    parser.add_argument("--set", dest="overrides", action="append", default=[],
+                        metavar="KEY=VALUE",
+                        help="a scenario override for the physics runs (repeatable), "
+                             "e.g. station.base_kp=20000")
     args = parser.parse_args()
     with tqdm(total=len(TABLE) * (len(args.steps) + 1), desc="table runs") as progress:
         reference = run_table(None, "kinematic", progress)
         rows = []
         for dt in args.steps:
-            result = run_table(dt, "physics", progress)
-            drift = resting_drift(dt, args.rest_s)
+            result = run_table(dt, "physics", progress, tuple(args.overrides))
+            drift = resting_drift(dt, args.rest_s, tuple(args.overrides))
             offsets = [float(np.linalg.norm(result["finals"][k] - reference["finals"][k]))
                        for k, ok in result["successes"].items() if ok and reference["successes"][k]]
             rows.append((dt, result, offsets, drift))

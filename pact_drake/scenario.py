@@ -61,7 +61,9 @@ class StationConfig:
             real robot's controllers compensate gravity too).
         arm_kp, arm_kd: PD gains of the arm and head joint actuators.
         torso_kp, torso_kd: PD gains of the torso lift (prismatic, N/m and N s/m).
-        base_kp, base_kd: PD gains of the planar base actuators (x, y, yaw).
+        base_kp, base_kd: PD gains of the planar base actuators (x, y, yaw); stiff, so
+            that a swinging arm barely pushes the base sideways (a differential drive
+            cannot move so; docs/base_motion.md).
         gripper_kp, gripper_kd: PD gains of the finger actuators.
         sleep_resting_objects: let resting objects far from the robot's hand and the
             person's hands sleep (contacts off, weight carried, exactly still); they wake
@@ -89,8 +91,8 @@ class StationConfig:
     arm_kd: float = 40.0
     torso_kp: float = 20000.0
     torso_kd: float = 1500.0
-    base_kp: float = 4000.0
-    base_kd: float = 800.0
+    base_kp: float = 16000.0
+    base_kd: float = 1600.0
     gripper_kp: float = 300.0
     gripper_kd: float = 10.0
     sleep_resting_objects: bool = True

@@ -35,6 +35,13 @@ from dataclasses import dataclass
 import numpy as np
 from pact_drake.models import model_path
 from pact_drake.planners.config import PlanningConfig
+from pact_drake.planners.planar_clearance import (
+    GuardCache,
+    PlanarGuard,
+    SceneShadows,
+    build_guard,
+    guarded_validity,
+)
 from pydrake.common import Parallelism
 from pydrake.geometry import (
     Box,
@@ -54,6 +61,7 @@ from pydrake.planning import RobotDiagramBuilder, SceneGraphCollisionChecker
 from pydrake.systems.framework import DiagramBuilder
 
 from pact_drake.catalog import resting_pose
+from pact_drake.fetch import BASE_JOINTS
 from pact_drake.scene_builder import add_scene, object_shape
 from pact_drake.world import ObjectKind, SceneCatalog
 
@@ -161,6 +169,7 @@ class PlanningWorld:
 
     all_checks = 0
     all_check_time_s = 0.0
+    all_skipped = 0
 
     def __init__(
         self,
@@ -243,6 +252,12 @@ class PlanningWorld:
         self.held: Held | None = None
         self.num_checks = 0
         self.check_time_s = 0.0
+        self.num_skipped = 0  # base-only queries answered by a PlanarGuard
+        names = [j.name() for j in self._fetch_joints]
+        self._base_q = np.array([names.index(n) for n in BASE_JOINTS], int)
+        self._geometry_version = 0  # bumped by every ChangeShape
+        self._scene_cache = SceneShadows()
+        self._guards = GuardCache()
 
     # ---------------------------------------------------------------- shapes
 
@@ -255,6 +270,7 @@ class PlanningWorld:
                                             shape, X_FG)
 
         self.checker.PerformOperationAgainstAllModelContexts(change)
+        self._geometry_version += 1
 
     def _held_filter(self) -> CollisionFilterDeclaration:
         return CollisionFilterDeclaration().ExcludeBetween(
@@ -459,6 +475,8 @@ class PlanningWorld:
         """
         posture = np.array(posture, float)
         indices = np.asarray(indices)
+        if self.config.planar_guard and sorted(indices.tolist()) == sorted(self._base_q.tolist()):
+            return self._base_validity(posture, indices)
 
         def valid(x: np.ndarray) -> bool:
             q = posture.copy()
@@ -472,6 +490,32 @@ class PlanningWorld:
 
         valid.batch = batch  # type: ignore[attr-defined]
         return valid
+
+    def _base_validity(self, posture: np.ndarray, indices: np.ndarray
+                       ) -> Callable[[np.ndarray], bool]:
+        """``validity`` of the base alone, through a PlanarGuard: the same answers,
+        fewer of them from Drake. The guard is built at the first query, and again
+        after any shape change (or a change of padding)."""
+
+        def guard() -> PlanarGuard | None:
+            padding = float(np.max(self.checker.GetPaddingMatrix()))
+            return self._guards.get(posture, self._geometry_version, padding, self._build_guard)
+
+        def ask(Q: np.ndarray) -> np.ndarray:
+            return self.are_free(Q)
+
+        def skipped(n: int) -> None:
+            self.num_skipped += n
+            PlanningWorld.all_skipped += n
+
+        return guarded_validity(posture, indices, self._base_q, guard, ask, skipped)
+
+    def _build_guard(self, posture: np.ndarray, padding: float) -> PlanarGuard | None:
+        at_origin = np.array(posture, float)
+        at_origin[self._base_q] = 0.0
+        self.checker.UpdateContextPositions(self._model_context, self.full_q(at_origin))
+        return build_guard(self.plant, self.checker, self._model_context,
+                           self._geometry_version, padding, self._scene_cache, _OUT_OF_WORLD_M)
 
     def _label(self, inspector, geometry_id) -> str:
         """A body name ("world" for furniture), an object id, "held:<id>" or "person:<link>"."""

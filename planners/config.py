@@ -21,6 +21,9 @@ class PlanningConfig:
         padding_m: collision padding around the robot's geometry.
         collision_threads: threads of a batch of collision checks (1: no OpenMP
             threads; more pays only on cores nothing else uses).
+        planar_guard: answer base-only checks where the robot's disc clears every
+            shape's floor shadow without Drake (planners.planar_clearance); the
+            answers, and so the plans, are the same either way.
         person_clearance_m: the least distance kept between the robot (and what it
             holds) and the person's body in every plan.
         edge_step_rad: joint-space resolution of edge collision checks.
@@ -60,6 +63,7 @@ class PlanningConfig:
     padding_m: float = 0.01
     person_clearance_m: float = 0.1
     collision_threads: int = 1
+    planar_guard: bool = True
     edge_step_rad: float = 0.05
     base_edge_step_m: float = 0.05
     base_corner_cuts_m: tuple[float, ...] = (0.4, 0.15)

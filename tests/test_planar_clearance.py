@@ -1,0 +1,130 @@
+"""Base-only checks answered without Drake (planners.planar_clearance): the floor-plane
+bounds, and the same answers as the checker through PlanningWorld.validity."""
+
+import math
+
+import numpy as np
+import pytest
+from pact_drake.planners.collision import PersonShapes, PlanningWorld
+from pact_drake.planners.config import PlanningConfig
+from pact_drake.planners.planar_clearance import PlanarGuard, RoundedRects, shadow
+from pydrake.geometry import Box, Capsule, Cylinder, Sphere
+from pydrake.math import RigidTransform, RollPitchYaw
+
+from pact_drake.catalog import load_object_kinds, load_scene
+from pact_drake.fetch import load_fetch_spec
+
+M = load_fetch_spec()
+
+
+def test_rounded_rectangle_distances():
+    rects = RoundedRects.of([(np.array([0.0, 0.0]), np.array([1.0, 0.5]), 0.0, 0.0)])
+    d = rects.distance(np.array([[2.0, 0.0], [0.0, 1.5], [2.0, 1.5], [0.5, 0.0]]))
+    assert d == pytest.approx([1.0, 1.0, math.hypot(1.0, 1.0), -0.5])
+    turned = RoundedRects.of([(np.array([1.0, 1.0]), np.array([1.0, 0.5]), math.pi / 2, 0.25)])
+    # Turned a quarter: 1 m half length along y; grown by 0.25 m.
+    assert turned.distance(np.array([[1.0, 3.0], [2.0, 1.0]])) == pytest.approx([0.75, 0.25])
+    assert turned.farthest_from_origin() == pytest.approx(math.hypot(1.5, 2.0) + 0.25)
+    assert RoundedRects.of([]).distance(np.zeros((3, 2))).tolist() == [np.inf] * 3
+
+
+def test_shadows_bound_each_shape():
+    yawed = RigidTransform(RollPitchYaw(0, 0, 0.3), [1.0, 2.0, 0.5])
+    box = shadow(Box(0.4, 0.2, 1.0), yawed)
+    assert box.prism and box.rect[2] == pytest.approx(0.3)
+    assert (box.z_lo, box.z_hi) == pytest.approx((0.0, 1.0))
+    tilted = shadow(Box(0.4, 0.2, 1.0), RigidTransform(RollPitchYaw(0.5, 0, 0), [0, 0, 1]))
+    assert not tilted.prism  # its world-aligned bounding box instead
+    assert tilted.rect[1][1] == pytest.approx(0.1 * math.cos(0.5) + 0.5 * math.sin(0.5))
+    lying = shadow(Cylinder(0.1, 0.6), RigidTransform(RollPitchYaw(0, math.pi / 2, 0), [0, 0, 1]))
+    assert not lying.prism and lying.rect[1] == pytest.approx([0.3, 0.0])
+    assert (lying.z_lo, lying.z_hi) == pytest.approx((0.9, 1.1))
+    standing = shadow(Cylinder(0.1, 0.6), RigidTransform([0, 0, 1]))
+    assert standing.prism and standing.rect[3] == pytest.approx(0.1)
+    assert shadow(Capsule(0.1, 0.6), RigidTransform()).z_hi == pytest.approx(0.4)
+    assert shadow(Sphere(0.2), RigidTransform()).rect[3] == pytest.approx(0.2)
+
+
+def test_a_guard_clears_far_poses_and_proves_hits_near_prisms():
+    # A base cylinder (the core) and a hand 0.5 m ahead: the disc has radius 0.55.
+    robot = [shadow(Cylinder(0.3, 0.3), RigidTransform([0, 0, 0.2])),
+             shadow(Sphere(0.05), RigidTransform([0.5, 0, 0.8]))]
+    wall = shadow(Box(0.1, 4.0, 2.0), RigidTransform([2.0, 0.0, 1.0]))  # face at x = 1.95
+    guard = PlanarGuard(robot, [wall], 0.01, [(robot[0], [wall])], 0.01)
+    assert guard.radius == pytest.approx(0.55)
+    xy = np.array([[1.38, 0.0], [1.5, 0.0], [1.65, 0.0], [1.8, 0.0]])
+    clear, hit = guard.verdicts(xy, np.zeros(4))
+    assert clear.tolist() == [True, False, False, False]
+    # Closer than the padding (the least gap, 0.01 m, at x = 1.64) is a hit.
+    assert hit.tolist() == [False, False, True, True]
+
+
+@pytest.fixture(scope="module")
+def world():
+    return PlanningWorld(load_scene("apartment"), load_object_kinds(), PlanningConfig())
+
+
+def _poses(world: PlanningWorld, n: int, seed: int) -> np.ndarray:
+    rooms = world.catalog.rooms
+    lo = [min(r.box_min[0] for r in rooms), min(r.box_min[1] for r in rooms)]
+    hi = [max(r.box_max[0] for r in rooms), max(r.box_max[1] for r in rooms)]
+    rng = np.random.default_rng(seed)
+    return np.column_stack([rng.uniform(lo[0], hi[0], n), rng.uniform(lo[1], hi[1], n),
+                            rng.uniform(-math.pi, math.pi, n)])
+
+
+def _checker_answers(world: PlanningWorld, posture: np.ndarray, X: np.ndarray) -> np.ndarray:
+    Q = np.tile(posture, (len(X), 1))
+    Q[:, M.base] = X
+    return world.are_free(Q)
+
+
+def _person_at(x: float, y: float) -> np.ndarray:
+    q = PersonShapes().default_positions()
+    q[4:7] = [x, y, 0.95]
+    return q
+
+
+@pytest.mark.parametrize("posture_name", ["stow", "ready", "holding"])
+def test_guarded_base_checks_are_the_checkers_answers(world, posture_name):
+    x0, y0 = world.catalog.robot_start[:2]
+    world.set_person_positions(_person_at(x0 + 1.2, y0 + 0.3))
+    posture = M.configuration("ready" if posture_name == "ready" else "stow")
+    X = _poses(world, 1500, seed=len(posture_name))
+    held = world.catalog.objects[0].id
+    if posture_name == "holding":
+        world.attach(held, RigidTransform([0.0, 0.0, 0.0]))
+    try:
+        skipped = world.num_skipped
+        valid = world.validity(posture, np.asarray(M.base))
+        guarded = valid.batch(X)
+        singles = np.array([valid(x) for x in X[:150]])
+        truth = _checker_answers(world, posture, X)
+    finally:
+        if posture_name == "holding":
+            world.detach(world.object_pose(held))
+    assert np.array_equal(guarded, truth)
+    assert np.array_equal(singles, truth[:150])
+    assert 0 < truth.sum() < len(X)  # both answers occur
+    assert world.num_skipped - skipped > len(X) // 4  # the guard answered many itself
+
+
+def test_a_guard_that_missed_a_move_disagrees_with_the_checker(world):
+    """Positive control: the comparison above sees a guard built before the person
+    walked in (its geometry version put back, as if the move had not been seen)."""
+    x0, y0 = world.catalog.robot_start[:2]
+    world.set_person_positions(_person_at(x0 + 40.0, y0))  # far outside the scene
+    posture = M.stow
+    valid = world.validity(posture, np.asarray(M.base))
+    rng = np.random.default_rng(5)
+    near = np.column_stack([x0 + 1.5 + rng.uniform(-0.6, 0.6, 400),
+                            y0 + rng.uniform(-0.6, 0.6, 400), rng.uniform(-3, 3, 400)])
+    valid.batch(near[:1])  # the guard is built with the person far away
+    version = world._geometry_version
+    world.set_person_positions(_person_at(x0 + 1.5, y0))
+    truth = _checker_answers(world, posture, near)
+    world._geometry_version = version  # hide the move from the guard
+    stale = valid.batch(near)
+    assert np.any(stale != truth)
+    world._geometry_version += 1  # seen again: the same answers as the checker
+    assert np.array_equal(valid.batch(near), truth)
