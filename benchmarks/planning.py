@@ -259,6 +259,7 @@ def run(fidelity: str, goals, seed: int, overrides: list[str],
             bar.update(1)
         stats["collision_checks"].append(executor.world.num_checks)
         stats["collision_check_s"].append(executor.world.check_time_s)
+        stats["guard_answered"].append(executor.world.num_skipped)
         # Would the planner have done the declined goals? (the check off)
         executor.check_feasibility = False
         for goal in to_verify[scene]:
@@ -384,8 +385,10 @@ def main() -> None:
     for f in fidelities:
         checks = sum(results[f]["collision_checks"])
         seconds = sum(results[f]["collision_check_s"])
+        guarded = sum(results[f].get("guard_answered", []))
         print(f"{f}: {checks} collision checks in {seconds:.1f} s, "
-              f"{checks / max(seconds, 1e-9):.0f} per second (batched ones in parallel)")
+              f"{checks / max(seconds, 1e-9):.0f} per second (batched ones in parallel); "
+              f"{guarded} base checks answered by the planar guard")
     for f in fidelities:
         for failure in results[f].get("failures", []):
             print(f"  {f} failure: {failure}")

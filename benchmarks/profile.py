@@ -124,9 +124,11 @@ def report(fidelity: str, days: int, overrides: list[str], top: int, plain: bool
             print(f"{key:44s}{total:10.1f}{total / max(len(records), 1):10.2f}")
     checks0 = getattr(PlanningWorld, "all_checks", 0)
     seconds0 = getattr(PlanningWorld, "all_check_time_s", 0.0)
+    guarded0 = getattr(PlanningWorld, "all_skipped", 0)
     wall, records, stats = run_day(fidelity, days, overrides, profile=True)
     checks = getattr(PlanningWorld, "all_checks", 0) - checks0
     seconds = getattr(PlanningWorld, "all_check_time_s", 0.0) - seconds0
+    guarded = getattr(PlanningWorld, "all_skipped", 0) - guarded0
     print(f"\nprofiled run: {wall:.1f} s wall (cProfile on)")
     print(f"{'stage':44s}{'seconds':>10s}{'share':>8s}")
     for label, functions in STAGES:
@@ -134,7 +136,8 @@ def report(fidelity: str, days: int, overrides: list[str], top: int, plain: bool
         print(f"{label:44s}{total:10.1f}{100 * total / wall:7.1f}%")
     rate = checks / seconds if seconds > 0 else 0.0
     print(f"collision checks: {checks} in {seconds:.1f} s: {rate:.0f} per second "
-          f"({1e6 / rate if rate else float('nan'):.1f} us each, profiled)")
+          f"({1e6 / rate if rate else float('nan'):.1f} us each, profiled); {guarded} base "
+          "checks answered by the planar guard")
     print(f"\ntop {top} functions by own time (cProfile):")
     stats.sort_stats("tottime").print_stats(top)
 

@@ -501,14 +501,11 @@ class PlanningWorld:
             padding = float(np.max(self.checker.GetPaddingMatrix()))
             return self._guards.get(posture, self._geometry_version, padding, self._build_guard)
 
-        def ask(Q: np.ndarray) -> np.ndarray:
-            return self.are_free(Q)
-
         def skipped(n: int) -> None:
             self.num_skipped += n
             PlanningWorld.all_skipped += n
 
-        return guarded_validity(posture, indices, self._base_q, guard, ask, skipped)
+        return guarded_validity(posture, indices, self._base_q, guard, self.are_free, skipped)
 
     def _build_guard(self, posture: np.ndarray, padding: float) -> PlanarGuard | None:
         at_origin = np.array(posture, float)
