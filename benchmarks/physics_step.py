@@ -2,6 +2,7 @@
 real-time factor": check the step rate against the accuracy).
 
     python -m benchmarks.physics_step [--steps 0.005 0.01 0.02 0.03] [--rest-s 3]
+                                      [--set station.base_kp=16000 ...]
 
 For each MultibodyPlant time step it runs the goals of the execution regression
 table (``tests/test_execution_regression.TABLE``: 13 pick-and-place goals in three
@@ -19,6 +20,7 @@ simulation what a larger step could spoil:
   the largest drift over ``--rest-s`` seconds.
 
 It prints one row per step, with the simulation's wall time per simulated second.
+``--set`` overrides the scenario of the physics runs (gains, contact settings).
 """
 
 from __future__ import annotations

@@ -21,9 +21,11 @@ class PlanningConfig:
         padding_m: collision padding around the robot's geometry.
         collision_threads: threads of a batch of collision checks (1: no OpenMP
             threads; more pays only on cores nothing else uses).
-        planar_guard: answer base-only checks where the robot's disc clears every
-            shape's floor shadow without Drake (planners.planar_clearance); the
-            answers, and so the plans, are the same either way.
+        planar_guard: answer base-only checks without Drake where floor-plane geometry
+            decides them: every robot part clear of every shape at its height, or an
+            upright robot prism touching an upright scene prism
+            (planners.planar_clearance); the answers, and so the plans, are the same
+            either way.
         person_clearance_m: the least distance kept between the robot (and what it
             holds) and the person's body in every plan.
         edge_step_rad: joint-space resolution of edge collision checks.

@@ -60,16 +60,11 @@ class RoundedRects:
         p = np.asarray(points, float).reshape(-1, 2)
         if len(self.center) == 0:
             return np.full(len(p), np.inf)
-        dx = p[:, 0:1] - self.center[:, 0]
-        dy = p[:, 1:2] - self.center[:, 1]
-        lx = np.abs(dx * self.cos + dy * self.sin) - self.half[:, 0]
-        ly = np.abs(dy * self.cos - dx * self.sin) - self.half[:, 1]
-        outside = np.hypot(np.maximum(lx, 0.0), np.maximum(ly, 0.0))
-        inside = np.minimum(np.maximum(lx, ly), 0.0)
-        return np.min(outside + inside - self.radius, axis=1)
+        return np.min(self.distance_each(p[:, None, :]), axis=1)
 
     def distance_each(self, points: np.ndarray) -> np.ndarray:
-        """Distance (m) from ``points[:, j]`` to shape ``j`` ((m, n, 2) -> (m, n))."""
+        """Distance (m) from ``points[:, j]`` to shape ``j`` ((m, n, 2) -> (m, n); an
+        (m, 1, 2) array measures each point to every shape)."""
         dx = points[..., 0] - self.center[:, 0]
         dy = points[..., 1] - self.center[:, 1]
         lx = np.abs(dx * self.cos + dy * self.sin) - self.half[:, 0]
@@ -318,21 +313,21 @@ def guarded_validity(posture: np.ndarray, indices: np.ndarray, base_q: np.ndarra
         X = np.atleast_2d(np.asarray(X, float))
         g = guard()
         out = np.zeros(len(X), bool)
+        probe = None  # a clear query the checker answers: the posture's own answer
         if g is None:
             clear = hit = np.zeros(len(X), bool)
         else:
             clear, hit = g.verdicts(X[:, xy], X[:, yaw])
             if g.self_free is None and clear.any():
-                clear[int(np.flatnonzero(clear)[0])] = False  # the checker answers it
+                probe = int(np.flatnonzero(clear)[0])
+                clear[probe] = False
         asked = ~(clear | hit)
         if asked.any():
             Q = np.tile(posture, (int(asked.sum()), 1))
             Q[:, indices] = X[asked]
             out[asked] = ask(Q)
-            if g is not None and g.self_free is None:
-                was_clear = g.verdicts(X[asked][:, xy], X[asked][:, yaw])[0]
-                if was_clear.any():  # clear of everything: the posture's own answer
-                    g.self_free = bool(out[asked][int(np.flatnonzero(was_clear)[0])])
+        if probe is not None:
+            g.self_free = bool(out[probe])
         if clear.any():
             out[clear] = g.self_free
         skipped(int(np.count_nonzero(~asked)))
