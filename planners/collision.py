@@ -35,6 +35,7 @@ from dataclasses import dataclass
 import numpy as np
 from pact_drake.models import model_path
 from pact_drake.planners.config import PlanningConfig
+from pact_drake.planners.penetration_first import PenetrationFirst
 from pact_drake.planners.planar_clearance import (
     GuardCache,
     PlanarGuard,
@@ -245,6 +246,7 @@ class PlanningWorld:
         self._source_id = self.plant.get_source_id()
         self._parallelism = Parallelism(max(1, int(config.collision_threads)))
         self._model_context = self.checker.MakeStandaloneModelContext()
+        self._penetration_first = self._make_penetration_first(gripper)
         self._plant_context = self._model_context.plant_context()
         self.q_full = self.plant.GetPositions(self._plant_context).copy()
         self.fetch_slice = np.array([j.position_start() for j in self._fetch_joints], dtype=int)
@@ -258,6 +260,27 @@ class PlanningWorld:
         self._geometry_version = 0  # bumped by every ChangeShape
         self._scene_cache = SceneShadows()
         self._guards = GuardCache()
+
+    def _make_penetration_first(self, gripper) -> PenetrationFirst | None:
+        """The penetration-first checks (``config.collision_precheck``), with the checker's
+        filtered pairs declared in SceneGraph, the held slot's among them; None when off
+        or unsupported (several collision threads: the checker's own batches use them)."""
+        if not self.config.collision_precheck or self._parallelism.num_threads() > 1:
+            return None
+        fast = PenetrationFirst(self.checker, self.plant)
+        if not fast.supported:
+            return None
+        self._held_filtered = sorted(set(self._held_filtered)
+                                     | set(fast.partners(int(gripper.index()))))
+        declarations = [fast.declaration(), self._held_filter()]
+
+        def declare(model, context) -> None:
+            manager = model.scene_graph().collision_filter_manager(context.scene_graph_context())
+            for declaration in declarations:
+                manager.Apply(declaration)
+
+        self.checker.PerformOperationAgainstAllModelContexts(declare)
+        return fast
 
     # ---------------------------------------------------------------- shapes
 
@@ -440,7 +463,14 @@ class PlanningWorld:
     def is_free(self, q_fetch: np.ndarray) -> bool:
         """True if the Fetch at ``q_fetch`` (holding what it holds) touches nothing."""
         started = time.perf_counter()
-        ok = bool(self.checker.CheckConfigCollisionFree(self.full_q(q_fetch)))
+        q = self.full_q(q_fetch)
+        fast = self._penetration_first
+        if fast is not None and fast.worth_it():
+            ok = bool(fast.are_free(q[None, :])[0])
+        else:
+            ok = bool(self.checker.CheckConfigCollisionFree(q))
+        if fast is not None:
+            fast.record_one(ok)
         self._count(1, time.perf_counter() - started)
         return ok
 
@@ -451,11 +481,12 @@ class PlanningWorld:
         PlanningWorld.all_check_time_s += seconds
 
     def are_free(self, Q_fetch: np.ndarray) -> np.ndarray:
-        """``is_free`` for each row of ``Q_fetch``, in one call into Drake.
+        """``is_free`` for each row of ``Q_fetch``: the checker's answers.
 
-        On ``config.collision_threads`` threads (default 1: with two episode
-        workers on two cores, or any other load, OpenMP threads that wait for a
-        busy core cost five times more than they save).
+        In one call into the checker, on ``config.collision_threads`` threads (default
+        1: with two episode workers on two cores, or any other load, OpenMP threads
+        that wait for a busy core cost five times more than they save); or, while most
+        recent configurations collided, penetration first (planners.penetration_first).
         """
         Q_fetch = np.atleast_2d(np.asarray(Q_fetch, float))
         if len(Q_fetch) == 0:
@@ -463,7 +494,14 @@ class PlanningWorld:
         started = time.perf_counter()
         full = np.tile(self.q_full, (len(Q_fetch), 1))
         full[:, self.fetch_slice] = Q_fetch
-        ok = self.checker.CheckConfigsCollisionFree(list(full), parallelize=self._parallelism)
+        fast = self._penetration_first
+        if fast is not None and fast.worth_it():
+            ok = fast.are_free(full)
+        else:
+            ok = np.asarray(self.checker.CheckConfigsCollisionFree(
+                list(full), parallelize=self._parallelism), bool)
+        if fast is not None:
+            fast.record(ok)
         self._count(len(Q_fetch), time.perf_counter() - started)
         return np.asarray(ok, bool)
 

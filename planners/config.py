@@ -21,6 +21,9 @@ class PlanningConfig:
         padding_m: collision padding around the robot's geometry.
         collision_threads: threads of a batch of collision checks (1: no OpenMP
             threads; more pays only on cores nothing else uses).
+        collision_precheck: ask SceneGraph whether anything penetrates before measuring
+            distances within the padding (planners.penetration_first): the checker's
+            answers, several times cheaper where most configurations collide.
         planar_guard: answer base-only checks without Drake where floor-plane geometry
             decides them: every robot part clear of every shape at its height, or an
             upright robot prism touching an upright scene prism
@@ -65,6 +68,7 @@ class PlanningConfig:
     padding_m: float = 0.01
     person_clearance_m: float = 0.1
     collision_threads: int = 1
+    collision_precheck: bool = True
     planar_guard: bool = True
     edge_step_rad: float = 0.05
     base_edge_step_m: float = 0.05

@@ -76,7 +76,9 @@ def _poses(world: PlanningWorld, n: int, seed: int) -> np.ndarray:
 def _checker_answers(world: PlanningWorld, posture: np.ndarray, X: np.ndarray) -> np.ndarray:
     Q = np.tile(posture, (len(X), 1))
     Q[:, M.base] = X
-    return world.are_free(Q)
+    full = np.tile(world.q_full, (len(X), 1))
+    full[:, world.fetch_slice] = Q
+    return np.asarray(world.checker.CheckConfigsCollisionFree(list(full)), bool)
 
 
 def _person_at(x: float, y: float) -> np.ndarray:

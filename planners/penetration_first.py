@@ -1,0 +1,135 @@
+"""Collision checks that ask SceneGraph "does anything penetrate?" before measuring distances.
+
+``SceneGraphCollisionChecker`` answers every configuration with
+``ComputeSignedDistancePairwiseClosestPoints(largest padding)``: it measures every
+pair within the padding, and a penetrating box-box or box-capsule pair costs an
+expansion (EPA) each. In a narrow passage, where most samples collide (an object held
+over a sink, a stow beside a counter), a check then costs 300-600 us.
+
+:class:`PenetrationFirst` answers the same question in two steps, in one context:
+
+1. ``QueryObject.HasCollisions()``: a boolean query that stops at the first
+   penetrating pair. Penetration means a signed distance below 0, and every padding
+   is at least 0, so the checker would also report a collision: answer "in collision".
+2. Otherwise the signed distances within the largest padding, each compared with its
+   pair's padding, exactly as the checker does (the poses computed in step 1 are
+   reused).
+
+Step 1 is sound only if SceneGraph skips exactly the pairs the checker skips.
+The checker's filtered body pairs are therefore declared in SceneGraph too
+(:meth:`declaration`), and the class refuses a checker that filters a robot body against the
+environment (world) body. Those filters would sit on anchored geometry whose
+filters ``ChangeShape`` drops. A negative padding anywhere also turns it off
+(``usable``). The answers equal the checker's, so plans do not change
+(tests/test_penetration_first.py compares them in full scenes).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from pydrake.geometry import CollisionFilterDeclaration, GeometrySet
+from pydrake.multibody.tree import BodyIndex
+
+RATE_THRESHOLD = 0.3  # colliding share above which penetration-first checks pay (measured)
+RATE_WEIGHT = 0.02  # weight of one configuration in the moving colliding share
+
+
+class PenetrationFirst:
+    """Penetration-first configuration checks with a ``SceneGraphCollisionChecker``'s answers.
+
+    Args:
+        checker: the checker whose answers these are (its padding matrix is read at
+            every call, so a changed padding is in force at once).
+        plant: the checker's plant.
+    """
+
+    def __init__(self, checker, plant) -> None:
+        self.checker = checker
+        self.plant = plant
+        self.context = checker.MakeStandaloneModelContext()
+        self.filtered = np.asarray(checker.GetFilteredCollisionMatrix(), int)
+        n = plant.num_bodies()
+        self._body_of: dict[int, int] = {}
+        self._geometries: list[list] = []
+        for b in range(n):
+            ids = list(plant.GetCollisionGeometriesForBody(plant.get_body(BodyIndex(b))))
+            self._geometries.append(ids)
+            for gid in ids:
+                self._body_of[gid.get_value()] = b
+        robot = [checker.IsPartOfRobot(plant.get_body(BodyIndex(b))) for b in range(n)]
+        environment = [b for b in range(n) if not robot[b]]
+        self.supported = not any(self.filtered[b, e] == 1 for b in range(n) if robot[b]
+                                 for e in environment)
+        self.reason = "" if self.supported else (
+            "the checker filters a robot body against the environment")
+        self.colliding_rate = 0.0  # recent share of colliding configurations (see worth_it)
+
+    def declaration(self) -> CollisionFilterDeclaration:
+        """ExcludeBetween for every body pair the checker filters (both bodies with geometry)."""
+        out = CollisionFilterDeclaration()
+        n = len(self._geometries)
+        for a in range(n):
+            for b in range(a + 1, n):
+                if self.filtered[a, b] == 1 and self._geometries[a] and self._geometries[b]:
+                    out.ExcludeBetween(GeometrySet(self._geometries[a]),
+                                       GeometrySet(self._geometries[b]))
+        return out
+
+    def partners(self, body: int) -> list:
+        """Geometries of every body the checker filters ``body`` against."""
+        return [g for b, ids in enumerate(self._geometries)
+                if b != body and self.filtered[body, b] == 1 for g in ids]
+
+    def usable(self) -> bool:
+        """Sound now: supported, and no padding below 0."""
+        return self.supported and float(np.min(self.checker.GetPaddingMatrix())) >= 0.0
+
+    def worth_it(self) -> bool:
+        """Sound now, and most recent configurations collide enough to pay for it.
+
+        A free configuration costs more this way (one more query, and a Python loop:
+        about 53 against 32 us in the apartment), a colliding one much less (26 against
+        78 us there; the checker's can cost 300-600 us beside a counter with an object in
+        hand), so in the apartment it pays from about 0.3 colliding (RATE_THRESHOLD).
+        The rate follows the verdicts only, which are the same on either path: the
+        choice never changes an answer.
+        """
+        return self.colliding_rate > RATE_THRESHOLD and self.usable()
+
+    def record(self, verdicts: np.ndarray) -> None:
+        """Fold a batch's verdicts into ``colliding_rate`` (a moving average per configuration)."""
+        n = len(verdicts)
+        if n == 0:
+            return
+        keep = (1.0 - RATE_WEIGHT) ** n
+        share = 1.0 - float(np.count_nonzero(verdicts)) / n
+        self.colliding_rate = keep * self.colliding_rate + (1.0 - keep) * share
+
+    def record_one(self, free: bool) -> None:
+        """``record`` of a single verdict."""
+        self.colliding_rate = ((1.0 - RATE_WEIGHT) * self.colliding_rate
+                               + RATE_WEIGHT * (0.0 if free else 1.0))
+
+    def are_free(self, Q_full: np.ndarray) -> np.ndarray:
+        """The checker's ``CheckConfigCollisionFree`` for each row of ``Q_full`` (full plant q)."""
+        padding = np.asarray(self.checker.GetPaddingMatrix(), float)
+        largest = float(np.max(padding))
+        checker, context, body_of = self.checker, self.context, self._body_of
+        out = np.empty(len(Q_full), bool)
+        for k, q in enumerate(Q_full):
+            checker.UpdateContextPositions(context, q)
+            query = context.GetQueryObject()
+            if query.HasCollisions():
+                out[k] = False
+                continue
+            free = True
+            for pair in query.ComputeSignedDistancePairwiseClosestPoints(largest):
+                a = body_of[pair.id_A.get_value()]
+                b = body_of[pair.id_B.get_value()]
+                if self.filtered[a, b] == 1:
+                    continue
+                if pair.distance <= padding[a, b]:
+                    free = False
+                    break
+            out[k] = free
+        return out
