@@ -15,6 +15,9 @@ import yaml
 from pact_drake.human.vocabulary import TRAITS, load_vocabulary
 from pact_drake.models import model_path
 
+# libyaml's parser where PyYAML has it: the same objects, about 7x faster.
+SAFE_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
 MEALS: tuple[str, ...] = ("breakfast", "lunch", "dinner")
 
 
@@ -163,7 +166,7 @@ def load_profile_file(path: str | Path) -> Profile:
     path = Path(path)
     try:
         with path.open() as f:
-            data = yaml.safe_load(f)
+            data = yaml.load(f, Loader=SAFE_LOADER)
     except yaml.YAMLError as exc:
         raise ProfileError(f"{path}: malformed YAML: {exc}") from exc
     return parse_profile(data, str(path))

@@ -29,6 +29,9 @@ from typing import Any
 import yaml
 from pact_drake.models import model_path
 
+# libyaml's parser where PyYAML has it: the same objects, about 7x faster.
+SAFE_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
 TRAITS: tuple[str, ...] = (
     "openness",
     "conscientiousness",
@@ -248,7 +251,7 @@ def parse_vocabulary(data: Any, source: str) -> Vocabulary:
 def load_vocabulary_file(path: str | Path) -> Vocabulary:
     path = Path(path)
     with path.open() as f:
-        data = yaml.safe_load(f)
+        data = yaml.load(f, Loader=SAFE_LOADER)
     return parse_vocabulary(data, str(path))
 
 
@@ -257,7 +260,7 @@ def kind_categories() -> dict[str, str]:
     """Object kind -> category, read from the object catalog data (models/objects.yaml)."""
     path = model_path("objects.yaml")
     with path.open() as f:
-        data = yaml.safe_load(f)
+        data = yaml.load(f, Loader=SAFE_LOADER)
     try:
         return {str(k["kind"]): str(k["category"]) for k in data["kinds"]}
     except (KeyError, TypeError) as exc:

@@ -17,6 +17,9 @@ import yaml
 
 from pact_drake.models import model_path
 
+# libyaml's parser where PyYAML has it: the same objects, about 7x faster.
+SAFE_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
 FETCH_MODEL = "fetch"
 GRASP_FRAME = "grasp_frame"
 BASE_JOINTS = ("base_x", "base_y", "base_theta")
@@ -159,7 +162,7 @@ class FetchSpec:
 def load_fetch_spec() -> FetchSpec:
     """The Fetch spec from ``models/fetch/fetch.yaml`` (the one loader of it)."""
     path = model_path("fetch", "fetch.yaml")
-    data = yaml.safe_load(path.read_text(encoding="utf-8"))
+    data = yaml.load(path.read_text(encoding="utf-8"), Loader=SAFE_LOADER)
     joints = tuple(JointSpec(**{k: (float(v) if k not in ("name", "type") else v)
                                 for k, v in j.items()}) for j in data["joints"])
     groups = {k: tuple(v) for k, v in data["groups"].items()}

@@ -158,6 +158,28 @@ class NavGrid:
             return False
         return bool(self.free[cells[:, 0], cells[:, 1]].all())
 
+    def _cells_free_to(self, a: Point, ends: Sequence[Point]) -> np.ndarray:
+        """``_cells_free(a, b)`` for every ``b`` in ``ends``, in one pass: the same samples
+        (``np.linspace``'s own arithmetic, segment by segment), so the same answers."""
+        if len(ends) == 0:
+            return np.zeros(0, bool)
+        half = self.resolution / 2
+        n = np.array([max(2, int(math.ceil(math.dist(a, b) / half)) + 1) for b in ends])
+        first = np.concatenate([[0], np.cumsum(n)[:-1]])
+        k = np.arange(int(n.sum()), dtype=float) - np.repeat(first, n)
+        s = k * np.repeat(1.0 / (n - 1), n) + 0.0
+        s[first + n - 1] = 1.0
+        s = s[:, None]
+        b = np.repeat(np.asarray(ends, float), n, axis=0)
+        pts = (1 - s) * np.asarray(a, float) + s * b
+        cells = np.rint((pts - np.asarray(self.origin)) / self.resolution).astype(int)
+        nx, ny = self.free.shape
+        inside = ((cells[:, 0] >= 0) & (cells[:, 1] >= 0) & (cells[:, 0] < nx)
+                  & (cells[:, 1] < ny))
+        ok = np.zeros(len(cells), bool)
+        ok[inside] = self.free[cells[inside, 0], cells[inside, 1]]
+        return np.logical_and.reduceat(ok, first)
+
     def nearest_free(self, xy: Point, max_distance: float = 1.0) -> Point | None:
         """The centre of the free cell nearest ``xy`` within ``max_distance``, or None."""
         ci, cj = self.cell(xy)
@@ -179,23 +201,26 @@ class NavGrid:
     def astar(self, start: tuple[int, int], goal: tuple[int, int]) -> list[tuple[int, int]] | None:
         """Cells of a shortest 8-connected free path from ``start`` to ``goal`` (both
         must be free cells), or None. Diagonal steps may not cut an occupied corner."""
-        free = self.free
-        if not (self._inside(start) and self._inside(goal) and free[start] and free[goal]):
+        if not (self._inside(start) and self._inside(goal) and self.free[start]
+                and self.free[goal]):
             return None
+        free = self._free_rows()  # nested lists: a Python lookup, not a numpy scalar
         gi, gj = goal
+        diagonal = _SQRT2 - 1.0
 
-        def h(c: tuple[int, int]) -> float:
-            di, dj = abs(c[0] - gi), abs(c[1] - gj)
-            return max(di, dj) + (_SQRT2 - 1.0) * min(di, dj)
+        def h(i: int, j: int) -> float:
+            di, dj = abs(i - gi), abs(j - gj)
+            return max(di, dj) + diagonal * min(di, dj)
 
-        nx, ny = free.shape
+        nx, ny = self.free.shape
         cost = {start: 0.0}
         parent: dict[tuple[int, int], tuple[int, int]] = {}
-        heap = [(h(start), 0, start)]
+        heap = [(h(*start), 0, start)]
         count = 0
         closed = set()
+        push, pop = heapq.heappush, heapq.heappop
         while heap:
-            _, _, c = heapq.heappop(heap)
+            _, _, c = pop(heap)
             if c in closed:
                 continue
             if c == goal:
@@ -205,19 +230,29 @@ class NavGrid:
                 return path[::-1]
             closed.add(c)
             ci, cj = c
+            g0 = cost[c]
             for di, dj, step in _STEPS:
-                n = (ci + di, cj + dj)
-                if not (0 <= n[0] < nx and 0 <= n[1] < ny) or not free[n] or n in closed:
+                ni, nj = ci + di, cj + dj
+                if not (0 <= ni < nx and 0 <= nj < ny) or not free[ni][nj]:
                     continue
-                if di and dj and not (free[ci + di, cj] and free[ci, cj + dj]):
+                n = (ni, nj)
+                if n in closed or (di and dj and not (free[ni][cj] and free[ci][nj])):
                     continue
-                g = cost[c] + step
+                g = g0 + step
                 if g < cost.get(n, math.inf):
                     cost[n] = g
                     parent[n] = c
                     count += 1
-                    heapq.heappush(heap, (g + h(n), count, n))
+                    push(heap, (g + h(ni, nj), count, n))
         return None
+
+    def _free_rows(self) -> list[list[bool]]:
+        """``free`` as nested lists, made once per grid (``free`` is not changed after)."""
+        rows = self.__dict__.get("_rows")
+        if rows is None or len(rows) != self.free.shape[0]:
+            rows = self.free.tolist()
+            self.__dict__["_rows"] = rows
+        return rows
 
     def shortcut(self, path: Sequence[Point]) -> list[Point]:
         """Greedy line-of-sight smoothing: from each kept point jump to the farthest
@@ -229,8 +264,11 @@ class NavGrid:
         i = 0
         slack = 0.5 * self.resolution  # a cell-centre step may graze by up to this much
         while i < len(path) - 1:
+            # The cheap grid check of every later point at once, then the exact one
+            # from the farthest down (the same order as one pair at a time).
+            cells = self._cells_free_to(path[i], path[i + 2:])
             j = len(path) - 1
-            while j > i + 1 and not (self._cells_free(path[i], path[j])
+            while j > i + 1 and not (cells[j - i - 2]
                                      and self.segment_free(path[i], path[j], slack)):
                 j -= 1
             out.append(path[j])

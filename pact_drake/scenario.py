@@ -33,6 +33,9 @@ import yaml
 from pact_drake.models import model_path
 from pact_drake.planners.config import PlanningConfig
 
+# libyaml's parser where PyYAML has it: the same objects, about 7x faster.
+SAFE_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
 
 class ScenarioError(ValueError):
     """A malformed scenario or override: names the source, the field and what was expected."""
@@ -302,7 +305,7 @@ def deep_merge(base: Any, over: Any) -> Any:
     return out
 
 
-class _DeepMergeLoader(yaml.SafeLoader):
+class _DeepMergeLoader(SAFE_LOADER):
     """A safe YAML loader whose ``<<:`` merge keys merge nested mappings too."""
 
 
@@ -332,7 +335,7 @@ _DeepMergeLoader.add_constructor("tag:yaml.org,2002:map", _deep_merge_mapping)
 
 def load_yaml_text(text: str) -> Any:
     """YAML text as data, ``<<:`` merging nested mappings (see the module docstring)."""
-    return yaml.load(text, Loader=_DeepMergeLoader)  # a SafeLoader subclass
+    return yaml.load(text, Loader=_DeepMergeLoader)  # a (C)SafeLoader subclass
 
 
 def _read_yaml(path: Path) -> Any:
@@ -425,7 +428,7 @@ def apply_overrides(scenario: Scenario, overrides: list[str]) -> Scenario:
 
 def _parse_scalar(raw: str, source: str, key: str) -> Any:
     try:
-        return yaml.safe_load(raw) if raw.strip() else None
+        return yaml.load(raw, Loader=SAFE_LOADER) if raw.strip() else None
     except yaml.YAMLError as exc:
         raise ScenarioError(source, key, f"malformed value: {exc}") from exc
 

@@ -21,6 +21,9 @@ import yaml
 
 from pact_drake.world import CollaborationType, Intent
 
+# libyaml's parser where PyYAML has it: the same objects, about 7x faster.
+SAFE_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
 PUBLIC_FIELDS = ("id", "text")
 
 
@@ -111,7 +114,7 @@ def parse_vocabulary(data: Any, source: str = "<memory>") -> IntentVocabulary:
 def read_yaml(path: Path) -> Any:
     """The parsed YAML of ``path`` (errors name the file)."""
     try:
-        return yaml.safe_load(path.read_text())
+        return yaml.load(path.read_text(), Loader=SAFE_LOADER)
     except yaml.YAMLError as err:
         raise ValueError(f"{path}: malformed YAML: {err}") from err
 

@@ -1,12 +1,16 @@
 """Suite-wide settings: offline model loading, deterministic threads."""
 
 import os
+import tempfile
 
 import pytest
 
 os.environ.setdefault("HF_HUB_OFFLINE", "1")
 os.environ.setdefault("TRANSFORMERS_OFFLINE", "1")
 os.environ.setdefault("TOKENIZERS_PARALLELISM", "false")
+# The tests' own embedding store (pact_drake.embedding_store), not the user's.
+os.environ.setdefault("PACT_EMBEDDING_CACHE", os.path.join(
+    tempfile.mkdtemp(prefix="pact-test-embeddings-"), "embeddings.sqlite"))
 
 
 @pytest.fixture

@@ -14,12 +14,12 @@ from pathlib import Path
 PACKAGES = ("pact_drake", "planners", "human", "reasoning", "models")
 # Folders of the repository that install inside pact_drake (pyproject's package-dir).
 MAPPED = ("planners", "human", "reasoning", "models")
-ROOT_MODULES = ("world", "embedding", "catalog", "scene_rules", "seeding", "scenario",
-                "scene_builder", "clips", "fetch", "nav_grid")
+ROOT_MODULES = ("world", "embedding", "embedding_store", "catalog", "scene_rules", "seeding",
+                "scenario", "scene_builder", "clips", "fetch", "nav_grid")
 LAYERS = ("sim", "logs", "run", "cli")
 # importlib uses that keep optional dependencies optional or read package metadata.
 IMPORTLIB_ALLOWED = {"pact_drake.reasoning.backends.gguf", "pact_drake.logs.mcap_log",
-                     "pact_drake.models"}
+                     "pact_drake.models", "pact_drake.embedding_store"}
 
 
 def module_name(root: Path, path: Path) -> str:

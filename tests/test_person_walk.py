@@ -63,6 +63,24 @@ def test_no_path_through_a_closed_wall_or_a_gap_too_narrow():
     assert grid.astar(grid.cell((2.0, 0.5)), grid.cell((3.5, 3.5))) is None, "start occupied"
 
 
+def test_the_grid_check_of_many_ends_at_once_is_the_pairwise_one():
+    grid = NavGrid.for_scene(load_scene("apartment"), radius=0.25)
+    rng = np.random.default_rng(4)
+    free = np.argwhere(grid.free)
+    answers = []
+    for _ in range(40):
+        a = grid.point(tuple(free[rng.integers(len(free))]))
+        ends = [tuple(np.add(grid.point(tuple(free[rng.integers(len(free))])),
+                             rng.normal(0, 0.03, 2))) for _ in range(25)]
+        ends.append((a[0] + 30.0, a[1]))  # off the grid: not free
+        ends.append(a)  # no length: two samples on the start
+        many = grid._cells_free_to(a, ends)
+        assert many.tolist() == [grid._cells_free(a, b) for b in ends]
+        assert not many[-2]
+        answers += many.tolist()
+    assert 0.1 < np.mean(answers) < 0.9  # both answers, often
+
+
 def test_plan_steps_out_of_a_tight_start_and_into_a_tight_goal():
     grid = NavGrid.from_boxes(_wall_with_gap(), ((0, 0), (4, 4)), 0.3)
     start, goal = (1.8, 0.5), (2.2, 3.6)  # both 0.15 m from the wall
