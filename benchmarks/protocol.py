@@ -75,7 +75,10 @@ def main() -> int:
         lines.append(f"none fidelity: {len(specs)} episodes, {steps}/{n} steps in {wall:.1f} s "
                      f"({wall / max(steps, 1) * 1000:.0f} ms/step, workers={args.workers})"
                      + ("" if n == full else f"; extrapolated to {full} steps: {est:.0f} s")
-                     + f"; target < 120 s: {'met' if est < 120 else 'NOT met'}")
+                     + f"; target < 120 s: {'met' if est < 120 else 'NOT met'}"
+                     + (f"; issue #20's <= 60 s with 2 workers: "
+                        f"{'met' if est <= 60 else f'missed by {est - 60:.0f} s'}"
+                        if args.workers == 2 else ""))
         for o in failed:
             lines.append(f"  FAILED {o.run_dir}: {o.error.splitlines()[0]}")
         for o in outcomes:

@@ -4,7 +4,7 @@
 ``ComputeSignedDistancePairwiseClosestPoints(largest padding)``: it measures every
 pair within the padding, and a penetrating box-box or box-capsule pair costs an
 expansion (EPA) each. In a narrow passage, where most samples collide (an object held
-over a sink, a stow beside a counter), a check then costs 300-600 us.
+over a sink beside the person), a check cost about 325 us there on average.
 
 :class:`PenetrationFirst` answers the same question in two steps, in one context:
 
@@ -19,9 +19,10 @@ Step 1 is sound only if SceneGraph skips exactly the pairs the checker skips.
 The checker's filtered body pairs are therefore declared in SceneGraph too
 (:meth:`declaration`), and the class refuses a checker that filters a robot body against the
 environment (world) body. Those filters would sit on anchored geometry whose
-filters ``ChangeShape`` drops. A negative padding anywhere also turns it off
-(``usable``). The answers equal the checker's, so plans do not change
-(tests/test_penetration_first.py compares them in full scenes).
+filters ``ChangeShape`` drops. A negative padding anywhere, or a filter changed in
+the checker after the declaration, also turns it off (``usable``). The answers equal
+the checker's, so plans do not change (tests/test_penetration_first.py compares them
+in full scenes).
 """
 
 from __future__ import annotations
@@ -81,15 +82,17 @@ class PenetrationFirst:
                 if b != body and self.filtered[body, b] == 1 for g in ids]
 
     def usable(self) -> bool:
-        """Sound now: supported, and no padding below 0."""
-        return self.supported and float(np.min(self.checker.GetPaddingMatrix())) >= 0.0
+        """Sound now: supported, no padding below 0, and the checker's filters the ones
+        declared in SceneGraph (a filter changed since would not be)."""
+        return (self.supported and float(np.min(self.checker.GetPaddingMatrix())) >= 0.0
+                and np.array_equal(self.checker.GetFilteredCollisionMatrix(), self.filtered))
 
     def worth_it(self) -> bool:
         """Sound now, and most recent configurations collide enough to pay for it.
 
         A free configuration costs more this way (one more query, and a Python loop:
         about 53 against 32 us in the apartment), a colliding one much less (26 against
-        78 us there; the checker's can cost 300-600 us beside a counter with an object in
+        78 us there; the checker averaged 325 us a check over a sink with an object in
         hand), so in the apartment it pays from about 0.3 colliding (RATE_THRESHOLD).
         The rate follows the verdicts only, which are the same on either path: the
         choice never changes an answer.

@@ -128,7 +128,9 @@ def test_benchmark_takes_the_same_stance(tmp_path, capsys):
 
 
 def _cli(*argv: str, cwd: Path) -> subprocess.CompletedProcess:
-    env = {**os.environ, "HF_HUB_OFFLINE": "1", "TRANSFORMERS_OFFLINE": "1"}
+    # No embedding store: the model (and its loading bar) loads in every run.
+    env = {**os.environ, "HF_HUB_OFFLINE": "1", "TRANSFORMERS_OFFLINE": "1",
+           "PACT_EMBEDDING_CACHE": "off"}
     for name in ("PACT_QUIET", "HF_HUB_DISABLE_PROGRESS_BARS", "TQDM_DISABLE"):
         env.pop(name, None)
     return subprocess.run([sys.executable, "-m", "pact_drake", *argv], capture_output=True,

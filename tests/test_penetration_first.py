@@ -126,5 +126,7 @@ def test_a_checker_filtering_the_robot_against_the_scene_is_not_supported(world)
         fast = PenetrationFirst(world.checker, world.plant)
         assert not fast.supported and "environment" in fast.reason
         assert not fast.usable()
+        assert not world._penetration_first.usable()  # its filters are not the checker's now
     finally:
         world.checker.SetCollisionFilteredBetween(gripper, world.plant.world_body(), False)
+    assert world._penetration_first.usable()
