@@ -13,10 +13,7 @@ from typing import Any
 
 import yaml
 from pact_drake.human.vocabulary import TRAITS, load_vocabulary
-from pact_drake.models import model_path
-
-# libyaml's parser where PyYAML has it: the same objects, about 7x faster.
-SAFE_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+from pact_drake.models import SAFE_LOADER, model_path
 
 MEALS: tuple[str, ...] = ("breakfast", "lunch", "dinner")
 

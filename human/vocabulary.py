@@ -27,10 +27,7 @@ from pathlib import Path
 from typing import Any
 
 import yaml
-from pact_drake.models import model_path
-
-# libyaml's parser where PyYAML has it: the same objects, about 7x faster.
-SAFE_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+from pact_drake.models import SAFE_LOADER, model_path
 
 TRAITS: tuple[str, ...] = (
     "openness",

@@ -10,6 +10,12 @@ from __future__ import annotations
 from importlib.resources import files
 from pathlib import Path
 
+import yaml
+
+# The safe YAML loader for data files: libyaml's parser where PyYAML has it (the same
+# objects as yaml.SafeLoader, about 7x faster).
+SAFE_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
 _ROOT = files(__name__)
 if not isinstance(_ROOT, Path):  # Drake, MiniLM and YAML readers need real files
     raise ImportError(f"pact_drake.models must be installed as files, not in an archive ({_ROOT})")

@@ -20,7 +20,7 @@ from typing import Any
 
 import yaml
 
-from pact_drake.models import MODELS_DIR, model_path
+from pact_drake.models import MODELS_DIR, SAFE_LOADER, model_path
 from pact_drake.world import (
     Box,
     Furniture,
@@ -38,7 +38,6 @@ SHAPES = ("box", "cylinder", "sphere")
 # Receptacle kinds the robot deliberately cannot reach (failure tests only).
 UNREACHABLE_KINDS = frozenset({"wardrobe_top", "display_case"})
 _TOL = 1e-6
-_YAML_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)  # libyaml when available
 
 
 class CatalogError(ValueError):
@@ -157,7 +156,7 @@ def _read_yaml(path: Path) -> Any:
     except OSError as exc:
         raise CatalogError(path, "<file>", f"cannot read: {exc}") from exc
     try:
-        return yaml.load(text, Loader=_YAML_LOADER)
+        return yaml.load(text, Loader=SAFE_LOADER)
     except yaml.YAMLError as exc:
         raise CatalogError(path, "<file>", f"invalid YAML: {exc}") from exc
 

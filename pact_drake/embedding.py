@@ -20,7 +20,6 @@ from pact_drake.embedding_store import EmbeddingStore, default_path, fingerprint
 EMBEDDING_DIM = 384
 _lock = threading.Lock()
 _cache: dict[str, np.ndarray] = {}
-_store: list[EmbeddingStore] = []
 
 
 @lru_cache(maxsize=1)
@@ -73,13 +72,15 @@ def _encode_deterministic(texts: Sequence[str]) -> dict[str, np.ndarray]:
     return out
 
 
+@lru_cache(maxsize=4)
+def _store_at(path) -> EmbeddingStore:
+    key = fingerprint(f"all-MiniLM-L6-v2|pad {_PAD_BUCKET}|per-text padding")
+    return EmbeddingStore(path, key, EMBEDDING_DIM)
+
+
 def _disk() -> EmbeddingStore:
     """The disk store at ``default_path()`` now (read again, so a changed setting holds)."""
-    path = default_path()
-    if not _store or _store[0].path != path:
-        key = fingerprint(f"all-MiniLM-L6-v2|pad {_PAD_BUCKET}|per-text padding")
-        _store[:] = [EmbeddingStore(path, key, EMBEDDING_DIM)]
-    return _store[0]
+    return _store_at(default_path())
 
 
 def embed(texts: Sequence[str]) -> np.ndarray:

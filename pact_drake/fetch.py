@@ -15,10 +15,7 @@ from pathlib import Path
 import numpy as np
 import yaml
 
-from pact_drake.models import model_path
-
-# libyaml's parser where PyYAML has it: the same objects, about 7x faster.
-SAFE_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+from pact_drake.models import SAFE_LOADER, model_path
 
 FETCH_MODEL = "fetch"
 GRASP_FRAME = "grasp_frame"

@@ -84,6 +84,11 @@ class NavGrid:
     free: np.ndarray
     footprints: Footprints
 
+    def __post_init__(self) -> None:
+        # ``free`` as nested lists for A*: a Python lookup, not a numpy scalar (``free``
+        # is not changed after construction).
+        self._free_rows: list[list[bool]] = self.free.tolist()
+
     @classmethod
     def from_boxes(cls, boxes: Iterable[Box], bounds: tuple[Point, Point], radius: float,
                    resolution: float = 0.05) -> NavGrid:
@@ -147,20 +152,10 @@ class NavGrid:
         dist = self.footprints.distance(pts, within=self.radius + self.resolution)
         return bool(np.all(dist >= self.radius - slack))
 
-    def _cells_free(self, a: Point, b: Point) -> bool:
-        """Whether every grid cell along ``a``-``b`` is free (a cheap first check)."""
-        n = max(2, int(math.ceil(math.dist(a, b) / (self.resolution / 2))) + 1)
-        s = np.linspace(0.0, 1.0, n)[:, None]
-        pts = (1 - s) * np.asarray(a, float) + s * np.asarray(b, float)
-        cells = np.rint((pts - np.asarray(self.origin)) / self.resolution).astype(int)
-        nx, ny = self.free.shape
-        if cells.min() < 0 or cells[:, 0].max() >= nx or cells[:, 1].max() >= ny:
-            return False
-        return bool(self.free[cells[:, 0], cells[:, 1]].all())
-
     def _cells_free_to(self, a: Point, ends: Sequence[Point]) -> np.ndarray:
-        """``_cells_free(a, b)`` for every ``b`` in ``ends``, in one pass: the same samples
-        (``np.linspace``'s own arithmetic, segment by segment), so the same answers."""
+        """Whether every grid cell along ``a``-``b`` is free, for every ``b`` in ``ends`` (a
+        cheap first check): samples every half cell, ``np.linspace``'s own arithmetic
+        segment by segment, in one pass."""
         if len(ends) == 0:
             return np.zeros(0, bool)
         half = self.resolution / 2
@@ -204,7 +199,7 @@ class NavGrid:
         if not (self._inside(start) and self._inside(goal) and self.free[start]
                 and self.free[goal]):
             return None
-        free = self._free_rows()  # nested lists: a Python lookup, not a numpy scalar
+        free = self._free_rows
         gi, gj = goal
         diagonal = _SQRT2 - 1.0
 
@@ -246,13 +241,7 @@ class NavGrid:
                     push(heap, (g + h(ni, nj), count, n))
         return None
 
-    def _free_rows(self) -> list[list[bool]]:
-        """``free`` as nested lists, made once per grid (``free`` is not changed after)."""
-        rows = self.__dict__.get("_rows")
-        if rows is None or len(rows) != self.free.shape[0]:
-            rows = self.free.tolist()
-            self.__dict__["_rows"] = rows
-        return rows
+
 
     def shortcut(self, path: Sequence[Point]) -> list[Point]:
         """Greedy line-of-sight smoothing: from each kept point jump to the farthest

@@ -30,11 +30,8 @@ from typing import Any
 
 import yaml
 
-from pact_drake.models import model_path
+from pact_drake.models import SAFE_LOADER, model_path
 from pact_drake.planners.config import PlanningConfig
-
-# libyaml's parser where PyYAML has it: the same objects, about 7x faster.
-SAFE_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
 
 
 class ScenarioError(ValueError):

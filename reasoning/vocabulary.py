@@ -18,11 +18,9 @@ from pathlib import Path
 from typing import Any
 
 import yaml
+from pact_drake.models import SAFE_LOADER
 
 from pact_drake.world import CollaborationType, Intent
-
-# libyaml's parser where PyYAML has it: the same objects, about 7x faster.
-SAFE_LOADER = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
 
 PUBLIC_FIELDS = ("id", "text")
 

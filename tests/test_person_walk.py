@@ -63,6 +63,19 @@ def test_no_path_through_a_closed_wall_or_a_gap_too_narrow():
     assert grid.astar(grid.cell((2.0, 0.5)), grid.cell((3.5, 3.5))) is None, "start occupied"
 
 
+def _cells_free_pairwise(grid: NavGrid, a, b) -> bool:
+    """The grid check of one segment as the walk planner made it before it checked many
+    at once: samples every half cell, any sample off the grid or on an occupied cell fails."""
+    n = max(2, int(math.ceil(math.dist(a, b) / (grid.resolution / 2))) + 1)
+    s = np.linspace(0.0, 1.0, n)[:, None]
+    pts = (1 - s) * np.asarray(a, float) + s * np.asarray(b, float)
+    cells = np.rint((pts - np.asarray(grid.origin)) / grid.resolution).astype(int)
+    nx, ny = grid.free.shape
+    if cells.min() < 0 or cells[:, 0].max() >= nx or cells[:, 1].max() >= ny:
+        return False
+    return bool(grid.free[cells[:, 0], cells[:, 1]].all())
+
+
 def test_the_grid_check_of_many_ends_at_once_is_the_pairwise_one():
     grid = NavGrid.for_scene(load_scene("apartment"), radius=0.25)
     rng = np.random.default_rng(4)
@@ -75,7 +88,7 @@ def test_the_grid_check_of_many_ends_at_once_is_the_pairwise_one():
         ends.append((a[0] + 30.0, a[1]))  # off the grid: not free
         ends.append(a)  # no length: two samples on the start
         many = grid._cells_free_to(a, ends)
-        assert many.tolist() == [grid._cells_free(a, b) for b in ends]
+        assert many.tolist() == [_cells_free_pairwise(grid, a, b) for b in ends]
         assert not many[-2]
         answers += many.tolist()
     assert 0.1 < np.mean(answers) < 0.9  # both answers, often
