@@ -80,6 +80,7 @@ from pact_drake.human.routine import (
 from pact_drake.human.vocabulary import TRAITS, IntentSpec, Vocabulary, load_vocabulary
 
 from pact_drake.embedding import embed
+from pact_drake.serial_memo import SerialMemo
 from pact_drake.world import (
     Answer,
     CollaborationType,
@@ -258,6 +259,7 @@ class SimulatedHuman:
         self.vocab = vocabulary or load_vocabulary()
         self.memory = Memory(self.config.memory)
         self.needs: dict[tuple[int, int], Need] = {}
+        self._needs_json = SerialMemo()  # each need's checkpoint form, made once
         routine = self.config.routine
         self._day_profiles = {False: profile, True: weekend_profile(profile, self.vocab)}
         if not routine.weekend:
@@ -467,6 +469,7 @@ class SimulatedHuman:
 
     # --------------------------------------------------------- checkpoint
     def state_dict(self) -> dict:
+        keys = sorted(self.needs)
         return {
             "profile": self.profile.id,
             "seed": self.seed,
@@ -476,7 +479,8 @@ class SimulatedHuman:
             "answers": self.answers,
             "asked": [list(a) for a in self.asked],
             "now": list(self._now) if self._now is not None else None,
-            "needs": [[d, h, to_jsonable(n)] for (d, h), n in sorted(self.needs.items())],
+            "needs": [[d, h, n] for (d, h), n in zip(
+                keys, self._needs_json([self.needs[k] for k in keys], to_jsonable), strict=True)],
         }
 
     def load_state_dict(self, state: dict) -> None:

@@ -31,6 +31,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
+from pact_drake.planners.planar_tiles import Rows, TiledTests, rows_of
 from pydrake.geometry import Box, Capsule, Cylinder, Ellipsoid, Role, Shape, Sphere
 from pydrake.math import RigidTransform
 
@@ -184,13 +185,40 @@ class PlanarGuard:
         self.pairs = RoundedRects.of(pairs)
         self.pair_centres = np.array(centres, float).reshape(-1, 2)
         self.part_needed = padding + SAFETY_M
+        self.tiles = TiledTests(self._rows(), self._extent(), len(self.pair_centres) > 0)
+
+    def _rows(self) -> Rows:
+        """The three tests as rows (planners.planar_tiles)."""
+        above = math.inf
+        rows = [rows_of(self.obstacles, 0.0, 0.0, 0.0, np.nextafter(self.needed, above), 0)]
+        rows += [rows_of(prisms, centre[0], centre[1], inner, self.hit_below, 1)
+                 for centre, inner, prisms in self.cores]
+        rows.append(rows_of(self.pairs, self.pair_centres[:, 0], self.pair_centres[:, 1], 0.0,
+                            np.nextafter(self.part_needed, above), 2))
+        return Rows.concat(rows)
+
+    def _extent(self) -> tuple[np.ndarray, np.ndarray]:
+        """The floor tiled for the verdicts: the scene's shadows and a margin."""
+        o = self.obstacles
+        if len(o.center) == 0:
+            return np.zeros(2), np.zeros(2)
+        reach = (np.hypot(o.half[:, 0], o.half[:, 1]) + o.radius)[:, None]
+        margin = self.needed + 1.0
+        return (np.min(o.center - reach, axis=0) - margin,
+                np.max(o.center + reach, axis=0) + margin)
 
     def verdicts(self, xy: np.ndarray, yaw: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(clear, hit) for each base pose (rows of ``xy`` (m, 2), ``yaw`` (m,)).
 
         Clear: the whole robot's disc clears everything, or else each part's disc
         clears every shadow at its height. Hit: a core is within the padding of a
-        scene prism at its height."""
+        scene prism at its height. Measured per floor tile against the rows that can
+        decide it (planners.planar_tiles); the same as ``measure_all``."""
+        xy = np.asarray(xy, float).reshape(-1, 2)
+        return self.tiles.verdicts(xy, np.asarray(yaw, float).reshape(-1))
+
+    def measure_all(self, xy: np.ndarray, yaw: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """``verdicts`` with every shape measured, test after test."""
         xy = np.asarray(xy, float).reshape(-1, 2)
         yaw = np.asarray(yaw, float).reshape(-1)
         clear = self.obstacles.distance(xy) > self.needed

@@ -19,6 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from pact_drake.embedding import EMBEDDING_DIM
+from pact_drake.serial_memo import SerialMemo
 
 from .ask_policy import HistoryItem
 from .state import mean_embedding
@@ -89,6 +90,7 @@ class HistoryStore:
     records: list[HistoryRecord] = field(default_factory=list)
     _embeddings: list[np.ndarray] = field(default_factory=list, repr=False)
     path: Path | None = None  # if set, each appended record is written at once
+    _json: SerialMemo = field(default_factory=SerialMemo, repr=False, compare=False)
 
     def __len__(self) -> int:
         return len(self.records)
@@ -176,9 +178,9 @@ class HistoryStore:
     # --- persistence -------------------------------------------------------------
     def save(self, path: Path) -> None:
         path.parent.mkdir(parents=True, exist_ok=True)
+        lines = self._json(self.records, HistoryRecord.to_json)
         with path.open("w") as f:
-            for r in self.records:
-                f.write(r.to_json() + "\n")
+            f.write("".join(line + "\n" for line in lines))
 
     @staticmethod
     def read(path: Path) -> list[HistoryRecord]:

@@ -1,6 +1,8 @@
 """Suite-wide settings: offline model loading, deterministic threads."""
 
+import atexit
 import os
+import shutil
 import tempfile
 
 import pytest
@@ -8,9 +10,13 @@ import pytest
 os.environ.setdefault("HF_HUB_OFFLINE", "1")
 os.environ.setdefault("TRANSFORMERS_OFFLINE", "1")
 os.environ.setdefault("TOKENIZERS_PARALLELISM", "false")
-# The tests' own embedding store (pact_drake.embedding_store), not the user's.
-os.environ.setdefault("PACT_EMBEDDING_CACHE", os.path.join(
-    tempfile.mkdtemp(prefix="pact-test-embeddings-"), "embeddings.sqlite"))
+# The tests' own embedding store (pact_drake.embedding_store), not the user's; the
+# process that made it removes it (pytest-xdist workers and subprocesses inherit the
+# controller's).
+if "PACT_EMBEDDING_CACHE" not in os.environ:
+    _store_dir = tempfile.mkdtemp(prefix="pact-test-embeddings-")
+    atexit.register(shutil.rmtree, _store_dir, True)
+    os.environ["PACT_EMBEDDING_CACHE"] = os.path.join(_store_dir, "embeddings.sqlite")
 
 
 @pytest.fixture

@@ -15,7 +15,7 @@ PACKAGES = ("pact_drake", "planners", "human", "reasoning", "models")
 # Folders of the repository that install inside pact_drake (pyproject's package-dir).
 MAPPED = ("planners", "human", "reasoning", "models")
 ROOT_MODULES = ("world", "embedding", "embedding_store", "catalog", "scene_rules", "seeding",
-                "scenario", "scene_builder", "clips", "fetch", "nav_grid")
+                "scenario", "scene_builder", "clips", "fetch", "nav_grid", "serial_memo")
 LAYERS = ("sim", "logs", "run", "cli")
 # importlib uses that keep optional dependencies optional or read package metadata.
 IMPORTLIB_ALLOWED = {"pact_drake.reasoning.backends.gguf", "pact_drake.logs.mcap_log",
@@ -91,7 +91,8 @@ ALLOWED = {
     "models": {"models"},
     "main": {"cli"},
 }
-VOCABULARY = {"pact_drake.world", "pact_drake.embedding", "pact_drake.nav_grid"}
+VOCABULARY = {"pact_drake.world", "pact_drake.embedding", "pact_drake.nav_grid",
+              "pact_drake.serial_memo"}
 
 
 def _existing(module: str, known: dict[str, Path]) -> str:

@@ -52,23 +52,27 @@ def test_make_with_the_module_prefix_in_a_fresh_process():
 
 
 @pytest.mark.slow
-def test_stable_baselines3_ppo_learns_the_registered_env():
+def test_stable_baselines3_ppo_learns_the_registered_env(tmp_path):
     sb3 = pytest.importorskip("stable_baselines3", reason="the 'rl' extra (stable-baselines3)")
     import torch
 
     threads = torch.get_num_threads()
     torch.set_num_threads(1)  # restored below: later tests see the process as it was
     try:
-        _train_and_check(sb3)
+        _train_and_check(sb3, tmp_path)
     finally:
         torch.set_num_threads(threads)
 
 
-def _train_and_check(sb3) -> None:
+def _train_and_check(sb3, log_dir) -> None:
     env = gym.make(ENV_ID, seed=0, n=600, c_ask=0.3)
     # a contextual bandit in episodes: no credit to assign across decisions (gamma 0)
     model = sb3.PPO("MlpPolicy", env, seed=0, n_steps=240, batch_size=60, gamma=0.0,
                     gae_lambda=0.0, learning_rate=1e-3, device="cpu", verbose=0)
+    # SB3's default logger leaves an empty SB3-<date> folder in the system's temp dir.
+    from stable_baselines3.common.logger import configure
+
+    model.set_logger(configure(str(log_dir), []))
     held_out = AskEnv.synthetic(seed=1, n=600)  # decisions PPO never saw
 
     def mean_reward(actions) -> float:

@@ -8,6 +8,7 @@ import pytest
 from pact_drake.planners.collision import PersonShapes, PlanningWorld
 from pact_drake.planners.config import PlanningConfig
 from pact_drake.planners.planar_clearance import PlanarGuard, RoundedRects, shadow
+from pact_drake.planners.planar_tiles import TiledTests
 from pydrake.geometry import Box, Capsule, Cylinder, Sphere
 from pydrake.math import RigidTransform, RollPitchYaw
 
@@ -130,3 +131,50 @@ def test_a_guard_that_missed_a_move_disagrees_with_the_checker(world):
     assert np.any(stale != truth)
     world._geometry_version += 1  # seen again: the same answers as the checker
     assert np.array_equal(valid.batch(near), truth)
+
+
+def _guard_in(world: PlanningWorld, posture: np.ndarray) -> PlanarGuard:
+    padding = float(np.max(world.checker.GetPaddingMatrix()))
+    return world._build_guard(posture, padding)
+
+
+def _floor_poses(world: PlanningWorld, n: int, seed: int) -> np.ndarray:
+    """Poses across the floor, half of them in batches of ten along short edges, as
+    the planners ask."""
+    rng = np.random.default_rng(seed)
+    X = _poses(world, n, seed)
+    edges = X[: n // 2].reshape(-1, 10, 3)
+    edges[:] = edges[:, :1] + np.linspace(0, 1, 10)[None, :, None] * rng.uniform(
+        -0.4, 0.4, (len(edges), 1, 3))
+    return X
+
+
+@pytest.mark.parametrize("posture_name", ["stow", "ready"])
+def test_tiled_verdicts_are_those_of_measuring_every_shape(world, posture_name):
+    x0, y0 = world.catalog.robot_start[:2]
+    world.set_person_positions(_person_at(x0 + 1.2, y0 + 0.3))
+    guard = _guard_in(world, M.configuration(posture_name))
+    X = _floor_poses(world, 4000, seed=7)
+    tiled, exact = [], []
+    for batch in X.reshape(-1, 10, 3):  # batches, so tiles are found as they are reached
+        tiled.append(np.column_stack(guard.verdicts(batch[:, :2], batch[:, 2])))
+        exact.append(np.column_stack(guard.measure_all(batch[:, :2], batch[:, 2])))
+    tiled, exact = np.concatenate(tiled), np.concatenate(exact)
+    assert np.array_equal(tiled, exact)
+    clear, hit = exact.T
+    assert clear.sum() > 500 and hit.sum() > 100 and (~clear & ~hit).sum() >= 20  # all three
+    tiles = guard.tiles
+    assert 0 < len(tiles.subsets) and np.mean([len(r) for r in tiles.subsets.values()
+                                               ]) < len(tiles.rows) / 5  # rows left out
+
+
+def test_tiles_that_forget_their_size_disagree(world):
+    """Positive control: rows found at a tile's centre alone (its size taken as 0)
+    miss rows that decide poses away from the centre."""
+    guard = _guard_in(world, M.stow)
+    guard.tiles = TiledTests(guard.tiles.rows, guard._extent(), True)
+    guard.tiles.half_diagonal = 0.0
+    X = _floor_poses(world, 4000, seed=8)
+    tiled = np.column_stack(guard.verdicts(X[:, :2], X[:, 2]))
+    exact = np.column_stack(guard.measure_all(X[:, :2], X[:, 2]))
+    assert np.any(tiled != exact)
