@@ -43,7 +43,10 @@ from pact_drake.world import (
 )
 from tests.fixtures.robot_inputs import ScriptedPolicy, scene
 
-ALLOWED_PACT_DRAKE = {"pact_drake", "pact_drake.world", "pact_drake.embedding"}
+# serial_memo: a cache of serial forms, with no data of its own (it imports nothing of
+# the project).
+ALLOWED_PACT_DRAKE = {"pact_drake", "pact_drake.world", "pact_drake.embedding",
+                      "pact_drake.serial_memo"}
 MAPPED = ("human", "reasoning", "planners", "models")  # installed as pact_drake.<name>
 REASONING = Path(__file__).resolve().parents[1] / "reasoning"
 HUMAN = Path(__file__).resolve().parents[1] / "human"

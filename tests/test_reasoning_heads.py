@@ -230,3 +230,41 @@ def test_vocabulary_reads_only_public_fields(vocabulary):
     assert v.text
     assert {f.name for f in dataclasses.fields(v)} == {"id", "text"}
     assert vocabulary.for_collaboration(CollaborationType.PICK_PLACE) == vocabulary.intents
+
+
+def test_nightly_training_gives_the_same_bits_as_the_per_tensor_update(monkeypatch):
+    """The heads train with AdamW's multi-tensor update (foreach, for speed); it must
+    give the weights the per-tensor update (CPU's default) gives, bit for bit, so
+    records do not depend on that choice (or on a torch that changes it)."""
+    import torch
+    from pact_drake.reasoning import head_model
+
+    hyper = head_model.HeadHyper(hidden=32, lr=3e-3, weight_decay=0.01, epochs=20,
+                                 dropout=0.1, pseudo_count=20.0, max_learned_weight=0.8,
+                                 min_examples=8, min_epochs=15)
+    rng = np.random.default_rng(0)
+    rows = rng.normal(size=(120, 24)).astype(np.float32)
+    rows[:, 0] = rng.uniform(0.0, 1.0, len(rows))  # the prior column
+    labels = (rows[:, 1] + rng.normal(0.0, 0.5, len(rows)) > 0.3).astype(np.float32)
+
+    def trained() -> list:
+        scorer = head_model.LearnedScorer("h", 24, hyper, seed=3, prior_column=0)
+        scorer.add(rows, labels)
+        scorer.train(1)
+        return [scorer.weight] + [p.detach().clone() for p in scorer.model.parameters()]
+
+    used = []
+    real = torch.optim.AdamW
+
+    def spy(*args, **kwargs):
+        used.append(kwargs.get("foreach"))
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(head_model.torch.optim, "AdamW", spy)
+    fast = trained()
+    monkeypatch.setattr(head_model.torch.optim, "AdamW",
+                        lambda *a, **k: real(*a, **{**k, "foreach": False}))
+    plain = trained()
+    assert used and all(used)  # the fast one did use the multi-tensor update
+    assert fast[0] == plain[0]
+    assert all(torch.equal(a, b) for a, b in zip(fast[1:], plain[1:], strict=True))

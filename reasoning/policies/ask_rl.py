@@ -151,8 +151,8 @@ class PPOLearner:
         self.cfg = cfg
         self.generator = torch.Generator().manual_seed(seed)
         self.agent = ActorCritic(cfg, self.generator)
-        self.optimizer = torch.optim.Adam(
-            self.agent.parameters(), lr=cfg.learning_rate, eps=cfg.adam_eps
+        self.optimizer = torch.optim.Adam(  # foreach: the same bits, faster on CPU
+            self.agent.parameters(), lr=cfg.learning_rate, eps=cfg.adam_eps, foreach=True
         )
         self.obs_rms = RunningMeanStd(FEATURE_DIM)
         self.buffer: list[tuple[np.ndarray, int, float, float, float]] = []
