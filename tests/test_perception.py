@@ -92,24 +92,6 @@ def test_aim_head_points_the_camera_within_limits(target):
     assert abs(slow[0]) <= 0.157 + 1e-9  # head speed 1.57 rad/s
 
 
-def test_segments_tested_together_are_blocked_as_one_at_a_time():
-    """Occluders.blocked_pairs (every frame's segments in one pass) against
-    Occluders.blocked (one camera position at a time) in the apartment."""
-    occ = Occluders.of_scene(load_scene("apartment"))
-    rng = np.random.default_rng(3)
-    origins = np.column_stack([rng.uniform(1.0, 8.0, 12), rng.uniform(1.0, 7.0, 12),
-                               rng.uniform(1.0, 1.6, 12)])
-    frame = rng.integers(0, len(origins), 600)
-    points = origins[frame] + rng.normal(0.0, 2.0, (600, 3))
-    together = occ.blocked_pairs(origins[frame], points)
-    one_by_one = np.zeros(600, bool)
-    for t in range(len(origins)):
-        at = frame == t
-        one_by_one[at] = occ.blocked(origins[t], points[at])
-    assert np.array_equal(together, one_by_one)
-    assert 50 < together.sum() < 550  # both answers occur
-
-
 def test_box_visibility_frustum_and_occlusion():
     R, p = camera_pose((0.0, 0.0, 0.0), 0.0, 0.0, 0.0)  # looking along +x
     wall = Occluders(np.array([[2.0, 0.0, 1.0]]), np.array([[0.05, 0.5, 1.0]]), np.zeros(1))

@@ -102,39 +102,6 @@ class Occluders:
         t_out = np.minimum(np.maximum(t1, t2).min(axis=-1), 1.0)
         return (t_in <= t_out).any(axis=-1)
 
-    def blocked_pairs(self, origins: np.ndarray, points: np.ndarray, shrink: float = 0.005
-                      ) -> np.ndarray:
-        """``blocked`` for many segments at once: ``origins[k]`` -> ``points[k]`` ((K, 3)
-        each), every box that any segment can reach tested against every segment (a box
-        beyond a segment's reach misses it, so the answers are ``blocked``'s)."""
-        o = np.asarray(origins, float).reshape(-1, 3)
-        pts = np.asarray(points, float).reshape(-1, 3)
-        if len(self.yaws) == 0 or len(pts) == 0:
-            return np.zeros(len(pts), dtype=bool)
-        reach = np.linalg.norm(pts - o, axis=1)
-        starts, first = np.unique(o, axis=0, return_inverse=True)
-        reach_of = np.zeros(len(starts))
-        np.maximum.at(reach_of, first.ravel(), reach)
-        near = np.any(np.linalg.norm(self.centers[None] - starts[:, None], axis=2)
-                      <= reach_of[:, None] + self._radius[None], axis=0)
-        if not near.any():
-            return np.zeros(len(pts), dtype=bool)
-        c, s = self._cos[near], self._sin[near]
-        centers, h = self.centers[near], np.maximum(self.halves[near] - shrink, 1e-4)
-        do = o[:, None, :] - centers[None]  # (K, B, 3)
-        a = np.stack([c * do[..., 0] + s * do[..., 1], -s * do[..., 0] + c * do[..., 1],
-                      do[..., 2]], -1)
-        d = pts - o
-        dl = np.stack([c * d[:, None, 0] + s * d[:, None, 1],
-                       -s * d[:, None, 0] + c * d[:, None, 1],
-                       np.broadcast_to(d[:, None, 2], (len(pts), len(c)))], -1)  # (K, B, 3)
-        dl = np.where(np.abs(dl) < 1e-12, 1e-12, dl)
-        inv = 1.0 / dl
-        t1, t2 = (-h - a) * inv, (h - a) * inv
-        t_in = np.maximum(np.minimum(t1, t2).max(axis=-1), 0.0)
-        t_out = np.minimum(np.maximum(t1, t2).min(axis=-1), 1.0)
-        return (t_in <= t_out).any(axis=-1)
-
     @functools.cached_property
     def _cos(self) -> np.ndarray:
         return np.cos(self.yaws)
@@ -157,6 +124,9 @@ def visible_points(camera: CameraModel, occluders: Occluders, R_WC: np.ndarray,
     if R.ndim == 2:
         return visible_points(camera, occluders, R[None], p[None], pts.reshape(1, -1, 3))[0]
     seen = camera.in_view(R[:, None], p[:, None], pts)
-    frame, point = np.nonzero(seen)  # every frame's segments in one pass
-    seen[frame, point] = ~occluders.blocked_pairs(p[frame], pts[frame, point])
+    # One frame at a time: the boxes near one camera position are few, those near a
+    # whole clip's are not (all frames in one pass was twice as slow).
+    for t in np.flatnonzero(seen.any(axis=1)):
+        idx = np.flatnonzero(seen[t])
+        seen[t, idx] = ~occluders.blocked(p[t], pts[t, idx])
     return seen
