@@ -27,17 +27,15 @@ TILE_M = 0.25  # side of a floor tile
 BLOCK = 4  # tiles a side of a block, whose rows are found first
 
 
-# ``slack``: the offset's length plus the subtrahend (what a tile's bound adds to r).
-FIELDS = ("cx", "cy", "cos", "sin", "hx", "hy", "radius", "ox", "oy", "inner", "threshold",
-          "slack")
-
 
 @dataclass(frozen=True)
 class Rows:
-    """Rounded rectangles (centre, yaw, half sizes, radius), each measured from the pose
-    moved by an offset in the base frame, less a subtrahend, against a threshold:
-    ``data`` (len(FIELDS), K), one row of it per field. ``kind`` (K, 3) one-hot: the
-    test a row is part of (0: the robot's disc, 1: a core, 2: a part's disc)."""
+    """Rounded rectangles, each measured from the pose moved by an offset in the base
+    frame, less a subtrahend, against a threshold. ``data`` (12, K), one row per field:
+    centre x, y, cos and sin of the yaw, half sizes x, y, radius, offset x, y,
+    subtrahend, threshold, and ``slack`` (the offset's length plus the subtrahend: what
+    a tile's bound adds). ``kind`` (K, 3) one-hot: the test a row is part of (0: the
+    robot's disc, 1: a core, 2: a part's disc)."""
 
     data: np.ndarray
     kind: np.ndarray
@@ -85,7 +83,6 @@ def rows_of(rects, ox: np.ndarray | float, oy: np.ndarray | float, inner: np.nda
     k = len(rects.center)
     one_hot = np.zeros((k, 3), bool)
     one_hot[:, kind] = True
-
     columns = [rects.center[:, 0], rects.center[:, 1], rects.cos, rects.sin, rects.half[:, 0],
                rects.half[:, 1], rects.radius, ox, oy, inner, threshold]
     data = np.array([np.broadcast_to(np.asarray(v, float), (k,)) for v in columns],

@@ -143,8 +143,8 @@ class LearnedScorer:
         with torch.random.fork_rng(devices=[]):
             torch.manual_seed(self.seed * 1000 + round_index * 10 + salt)
             model = ScoringMLP(self.input_dim, self.hyper.hidden, self.hyper.dropout)
-            # foreach: the multi-tensor update, the same bits as the per-tensor one
-            # (the default on CPU) in half the time for these small models.
+            # foreach: the multi-tensor update, the same bits as the per-tensor one (the
+            # default on CPU) and a faster optimiser step for these small models.
             optim = torch.optim.AdamW(model.parameters(), lr=self.hyper.lr,
                                       weight_decay=self.hyper.weight_decay, foreach=True)
             loss_fn = nn.BCEWithLogitsLoss()

@@ -11,8 +11,8 @@ os.environ.setdefault("HF_HUB_OFFLINE", "1")
 os.environ.setdefault("TRANSFORMERS_OFFLINE", "1")
 os.environ.setdefault("TOKENIZERS_PARALLELISM", "false")
 # The tests' own embedding store (pact_drake.embedding_store), not the user's; the
-# process that made it removes it (pytest-xdist workers and subprocesses inherit the
-# controller's).
+# process that made it removes it at exit (a process started with the variable set,
+# such as a test's subprocess, uses that store).
 if "PACT_EMBEDDING_CACHE" not in os.environ:
     _store_dir = tempfile.mkdtemp(prefix="pact-test-embeddings-")
     atexit.register(shutil.rmtree, _store_dir, True)
