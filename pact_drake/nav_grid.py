@@ -162,7 +162,7 @@ class NavGrid:
         n = np.array([max(2, int(math.ceil(math.dist(a, b) / half)) + 1) for b in ends])
         first = np.concatenate([[0], np.cumsum(n)[:-1]])
         k = np.arange(int(n.sum()), dtype=float) - np.repeat(first, n)
-        s = k * np.repeat(1.0 / (n - 1), n) + 0.0
+        s = k * np.repeat(1.0 / (n - 1), n)
         s[first + n - 1] = 1.0
         s = s[:, None]
         b = np.repeat(np.asarray(ends, float), n, axis=0)
@@ -240,8 +240,6 @@ class NavGrid:
                     count += 1
                     push(heap, (g + h(ni, nj), count, n))
         return None
-
-
 
     def shortcut(self, path: Sequence[Point]) -> list[Point]:
         """Greedy line-of-sight smoothing: from each kept point jump to the farthest
