@@ -72,13 +72,8 @@ GRIPPER_BODY = "gripper_link"
 GRASP_FRAME = "grasp_frame"
 _FAR_AWAY = RigidTransform([1000.0, 1000.0, -1000.0])
 _OUT_OF_WORLD_M = 100.0  # an object posed farther than this from the origin has no shape
-HAND_BODIES = (
-    "gripper_link",
-    "l_gripper_finger_link",
-    "r_gripper_finger_link",
-    "wrist_roll_link",
-    "wrist_flex_link",
-)
+HAND_BODIES = ("gripper_link", "l_gripper_finger_link", "r_gripper_finger_link",
+               "wrist_roll_link", "wrist_flex_link")
 OBJECT_PREFIX = "planning/object/"
 PERSON_PREFIX = "planning/person/"
 HELD_NAME = "planning/held"
@@ -466,7 +461,7 @@ class PlanningWorld:
         q = self.full_q(q_fetch)
         fast = self._penetration_first
         if fast is not None and fast.worth_it():
-            ok = bool(fast.are_free(q[None, :])[0])
+            ok = fast.is_free(q)
         else:
             ok = bool(self.checker.CheckConfigCollisionFree(q))
         if fast is not None:
@@ -480,13 +475,14 @@ class PlanningWorld:
         PlanningWorld.all_checks += n
         PlanningWorld.all_check_time_s += seconds
 
-    def are_free(self, Q_fetch: np.ndarray) -> np.ndarray:
+    def are_free(self, Q_fetch: np.ndarray, first_collision_ends: bool = False) -> np.ndarray:
         """``is_free`` for each row of ``Q_fetch``: the checker's answers.
 
         In one call into the checker, on ``config.collision_threads`` threads (default
-        1: with two episode workers on two cores, or any other load, OpenMP threads
-        that wait for a busy core cost five times more than they save); or, while most
-        recent configurations collided, penetration first (planners.penetration_first).
+        1: with two episode workers on two cores, or any other load, OpenMP threads that
+        wait for a busy core cost five times more than they save); or, while most recent
+        configurations collided, penetration first (planners.penetration_first), which
+        with ``first_collision_ends`` stops at a collision: the rows after it read colliding.
         """
         Q_fetch = np.atleast_2d(np.asarray(Q_fetch, float))
         if len(Q_fetch) == 0:
@@ -496,14 +492,16 @@ class PlanningWorld:
         full[:, self.fetch_slice] = Q_fetch
         fast = self._penetration_first
         if fast is not None and fast.worth_it():
-            ok = fast.are_free(full)
+            ok = fast.are_free(full, first_collision_ends)
         else:
             ok = np.asarray(self.checker.CheckConfigsCollisionFree(
                 list(full), parallelize=self._parallelism), bool)
+        self._count(len(ok), time.perf_counter() - started)
+        if len(ok) < len(full):  # stopped early: the rest read (and count in the rate) colliding
+            ok = np.append(ok, np.zeros(len(full) - len(ok), bool))
         if fast is not None:
             fast.record(ok)
-        self._count(len(Q_fetch), time.perf_counter() - started)
-        return np.asarray(ok, bool)
+        return ok
 
     def validity(self, posture: np.ndarray, indices: np.ndarray) -> Callable[[np.ndarray], bool]:
         """A validity function of the ``indices`` joints, the rest held at ``posture``.
@@ -521,12 +519,13 @@ class PlanningWorld:
             q[indices] = x
             return self.is_free(q)
 
-        def batch(X: np.ndarray) -> np.ndarray:
+        def batch(X: np.ndarray, first_collision_ends: bool = False) -> np.ndarray:
             Q = np.tile(posture, (len(X), 1))
             Q[:, indices] = X
-            return self.are_free(Q)
+            return self.are_free(Q, first_collision_ends)
 
         valid.batch = batch  # type: ignore[attr-defined]
+        valid.all_free = lambda X: bool(np.all(batch(X, True)))  # type: ignore[attr-defined]
         return valid
 
     def _base_validity(self, posture: np.ndarray, indices: np.ndarray

@@ -179,6 +179,10 @@ class CheckBudget:
         if batch is not None:
             self.batch = self._batch
         self._inner_batch = batch
+        all_free = getattr(is_valid, "all_free", None)
+        if all_free is not None:
+            self.all_free = self._all_free
+        self._inner_all_free = all_free
 
     def __call__(self, q: np.ndarray) -> bool:
         self.used += 1
@@ -187,6 +191,12 @@ class CheckBudget:
     def _batch(self, X: np.ndarray) -> np.ndarray:
         self.used += len(X)
         return self._inner_batch(X)
+
+    def _all_free(self, X: np.ndarray) -> bool:
+        # Counted whole, as ``_batch`` counts it: where the check stops at a collision
+        # is the checker's business, and the search (and its budget) never sees it.
+        self.used += len(X)
+        return self._inner_all_free(X)
 
     def condition(self) -> ob.PlannerTerminationCondition:
         self.deadline = time.perf_counter() + self.time_limit_s
@@ -332,8 +342,13 @@ def all_valid(samples: np.ndarray, is_valid: Callable[[np.ndarray], bool]) -> bo
     """True if every row of ``samples`` is valid.
 
     A validity function with a ``batch`` attribute (PlanningWorld.validity) checks
-    them in parallel batches, stopping at the first batch with an invalid row.
+    them in parallel batches, stopping at the first batch with an invalid row; one
+    with an ``all_free`` attribute (a batch's all-or-nothing verdict, which may stop
+    at its first invalid row) answers each batch with that.
     """
+    whole = getattr(is_valid, "all_free", None)
+    if whole is not None:
+        return all(whole(samples[k : k + BATCH]) for k in range(0, len(samples), BATCH))
     batch = getattr(is_valid, "batch", None)
     if batch is None:
         return all(is_valid(q) for q in samples)

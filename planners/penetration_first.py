@@ -64,6 +64,13 @@ class PenetrationFirst:
         self.reason = "" if self.supported else (
             "the checker filters a robot body against the environment")
         self.colliding_rate = 0.0  # recent share of colliding configurations (see worth_it)
+        # The checker's padding and filters are read at every call; what is derived from
+        # them (extremes, the per-pair lists) is recomputed only when their bytes change.
+        self._filtered_key = checker.GetFilteredCollisionMatrix().tobytes()
+        self._padding_key = b""
+        self._padding: list[list[float]] = []
+        self._largest = self._smallest = 0.0
+        self._filtered_rows = self.filtered.tolist()
 
     def declaration(self) -> CollisionFilterDeclaration:
         """ExcludeBetween for every body pair the checker filters (both bodies with geometry)."""
@@ -81,11 +88,24 @@ class PenetrationFirst:
         return [g for b, ids in enumerate(self._geometries)
                 if b != body and self.filtered[body, b] == 1 for g in ids]
 
+    def _read_padding(self) -> None:
+        """The checker's padding now, its extremes and rows refreshed if it changed."""
+        padding = self.checker.GetPaddingMatrix()
+        key = padding.tobytes()
+        if key != self._padding_key:
+            self._padding_key = key
+            self._padding = np.asarray(padding, float).tolist()
+            self._largest = float(np.max(padding))
+            self._smallest = float(np.min(padding))
+
     def usable(self) -> bool:
         """Sound now: supported, no padding below 0, and the checker's filters the ones
         declared in SceneGraph (a filter changed since would not be)."""
-        return (self.supported and float(np.min(self.checker.GetPaddingMatrix())) >= 0.0
-                and np.array_equal(self.checker.GetFilteredCollisionMatrix(), self.filtered))
+        if not self.supported:
+            return False
+        self._read_padding()
+        return (self._smallest >= 0.0
+                and self.checker.GetFilteredCollisionMatrix().tobytes() == self._filtered_key)
 
     def worth_it(self) -> bool:
         """Sound now, and most recent configurations collide enough to pay for it.
@@ -94,6 +114,11 @@ class PenetrationFirst:
         about 53 against 32 us in the apartment), a colliding one much less (26 against
         78 us there; the checker averaged 325 us a check over a sink with an object in
         hand), so in the apartment it pays from about 0.3 colliding (RATE_THRESHOLD).
+        Reading the padding and filters through numpy at every call cost about 30 us
+        more per single check (87 against 54 us free, 73 against 36 colliding, measured
+        side by side); they are now compared as bytes. By those per-check costs the path
+        would pay from about 0.17, but whole kinematic days ran no faster at 0.2 (within
+        their noise of about 15%), so the threshold stayed.
         The rate follows the verdicts only, which are the same on either path: the
         choice never changes an answer.
         """
@@ -113,26 +138,35 @@ class PenetrationFirst:
         self.colliding_rate = ((1.0 - RATE_WEIGHT) * self.colliding_rate
                                + RATE_WEIGHT * (0.0 if free else 1.0))
 
-    def are_free(self, Q_full: np.ndarray) -> np.ndarray:
-        """The checker's ``CheckConfigCollisionFree`` for each row of ``Q_full`` (full plant q)."""
-        padding = np.asarray(self.checker.GetPaddingMatrix(), float)
-        largest = float(np.max(padding))
-        checker, context, body_of = self.checker, self.context, self._body_of
-        out = np.empty(len(Q_full), bool)
-        for k, q in enumerate(Q_full):
-            checker.UpdateContextPositions(context, q)
-            query = context.GetQueryObject()
-            if query.HasCollisions():
-                out[k] = False
-                continue
-            free = True
-            for pair in query.ComputeSignedDistancePairwiseClosestPoints(largest):
-                a = body_of[pair.id_A.get_value()]
-                b = body_of[pair.id_B.get_value()]
-                if self.filtered[a, b] == 1:
-                    continue
-                if pair.distance <= padding[a, b]:
-                    free = False
-                    break
-            out[k] = free
-        return out
+    def are_free(self, Q_full: np.ndarray, first_collision_ends: bool = False) -> np.ndarray:
+        """The checker's ``CheckConfigCollisionFree`` for each row of ``Q_full`` (full plant
+        q); with ``first_collision_ends``, only up to the first colliding row (the verdicts
+        checked: free ones, then that one)."""
+        self._read_padding()
+        if not first_collision_ends:
+            return np.fromiter((self._free(q) for q in Q_full), bool, len(Q_full))
+        out = []
+        for q in Q_full:
+            out.append(self._free(q))
+            if not out[-1]:
+                break
+        return np.array(out, bool)
+
+    def is_free(self, q_full: np.ndarray) -> bool:
+        """``are_free`` of one configuration."""
+        self._read_padding()
+        return self._free(q_full)
+
+    def _free(self, q: np.ndarray) -> bool:
+        """One configuration, with the padding last read (``_read_padding``)."""
+        self.checker.UpdateContextPositions(self.context, q)
+        query = self.context.GetQueryObject()
+        if query.HasCollisions():
+            return False
+        body_of, filtered, padding = self._body_of, self._filtered_rows, self._padding
+        for pair in query.ComputeSignedDistancePairwiseClosestPoints(self._largest):
+            a = body_of[pair.id_A.get_value()]
+            b = body_of[pair.id_B.get_value()]
+            if filtered[a][b] != 1 and pair.distance <= padding[a][b]:
+                return False
+        return True

@@ -327,13 +327,15 @@ class GuardCache:
 
 def guarded_validity(posture: np.ndarray, indices: np.ndarray, base_q: np.ndarray,
                      guard: Callable[[], PlanarGuard | None],
-                     ask: Callable[[np.ndarray], np.ndarray],
+                     ask: Callable[..., np.ndarray],
                      skipped: Callable[[int], None]) -> Callable[[np.ndarray], bool]:
     """A validity function of the base joints ``indices`` (``base_q``: the Fetch's
     x, y, yaw entries), the rest held at ``posture``: the guard's verdicts where it
     has one, ``ask(Q)`` (the checker, on full Fetch configurations) elsewhere. The
     first clear query is asked too: its answer is the posture's own. ``skipped(n)``
-    counts the queries the checker did not see. It has a ``batch`` attribute."""
+    counts the queries the checker did not see. It has a ``batch`` attribute, and an
+    ``all_free`` one: ``np.all`` of a batch, False at once where the guard sees a
+    collision, else ``ask(Q, True)`` (which may stop at its first collision)."""
     xy = [int(np.flatnonzero(indices == k)[0]) for k in base_q[:2]]
     yaw = int(np.flatnonzero(indices == base_q[2])[0])
 
@@ -361,8 +363,25 @@ def guarded_validity(posture: np.ndarray, indices: np.ndarray, base_q: np.ndarra
         skipped(int(np.count_nonzero(~asked)))
         return out
 
+    def all_free(X: np.ndarray) -> bool:
+        X = np.atleast_2d(np.asarray(X, float))
+        g = guard()
+        if g is None or g.self_free is None:  # nothing known yet: the plain batch
+            return bool(np.all(batch(X)))
+        clear, hit = g.verdicts(X[:, xy], X[:, yaw])
+        if hit.any() or (clear.any() and not g.self_free):
+            skipped(len(X))
+            return False
+        skipped(int(np.count_nonzero(clear)))
+        if clear.all():
+            return True
+        Q = np.tile(posture, (int(np.count_nonzero(~clear)), 1))
+        Q[:, indices] = X[~clear]
+        return bool(np.all(ask(Q, True)))
+
     def valid(x: np.ndarray) -> bool:
         return bool(batch(np.asarray(x, float)[None, :])[0])
 
     valid.batch = batch  # type: ignore[attr-defined]
+    valid.all_free = all_free  # type: ignore[attr-defined]
     return valid

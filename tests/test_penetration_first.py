@@ -6,6 +6,7 @@ import pytest
 from pact_drake.planners.collision import PersonShapes, PlanningWorld
 from pact_drake.planners.config import PlanningConfig
 from pact_drake.planners.finger_padding import fine_fingers
+from pact_drake.planners.ompl_util import path_valid, plan_path
 from pact_drake.planners.penetration_first import RATE_THRESHOLD, PenetrationFirst
 from pydrake.math import RigidTransform
 
@@ -98,6 +99,29 @@ def test_a_negative_padding_is_refused_and_would_disagree(world):
         world.checker.SetPaddingMatrix(saved)
 
 
+def test_a_padding_changed_between_calls_is_in_force_at_once(world):
+    """The padding's extremes and rows are kept between calls, refreshed when the
+    checker's matrix changes: a larger padding set after a call decides the next one
+    (batch and single), as it does the checker's."""
+    fast = world._penetration_first
+    Q = _configurations(world, 600, seed=5)
+    before = fast.are_free(Q)
+    saved = np.array(world.checker.GetPaddingMatrix(), copy=True)
+    padding = saved.copy()
+    padding[padding > 0] = 0.05
+    world.checker.SetPaddingMatrix(padding)
+    try:
+        assert fast.usable()
+        truth = _checker(world, Q)
+        batch = fast.are_free(Q)
+        single = np.array([fast.is_free(q) for q in Q])
+    finally:
+        world.checker.SetPaddingMatrix(saved)
+    assert np.array_equal(batch, truth) and np.array_equal(single, truth)
+    assert np.sum(before & ~truth) > 0  # positive control: the new padding changed verdicts
+    assert np.array_equal(fast.are_free(Q), before)  # and the old one is back in force
+
+
 def test_planning_world_takes_the_cheaper_path_with_the_same_answers(world):
     fast = world._penetration_first
     Q = _configurations(world, 400, seed=3)
@@ -106,7 +130,7 @@ def test_planning_world_takes_the_cheaper_path_with_the_same_answers(world):
     fast.colliding_rate = 0.0
     calls = []
     original = fast.are_free
-    fast.are_free = lambda full: calls.append(len(full)) or original(full)
+    fast.are_free = lambda full, *rest: calls.append(len(full)) or original(full, *rest)
     try:
         answers = np.concatenate([world.are_free(Q[k:k + 40, world.fetch_slice])
                                   for k in range(0, len(Q), 40)])
@@ -130,3 +154,56 @@ def test_a_checker_filtering_the_robot_against_the_scene_is_not_supported(world)
     finally:
         world.checker.SetCollisionFilteredBetween(gripper, world.plant.world_body(), False)
     assert world._penetration_first.usable()
+
+
+def test_an_all_or_nothing_check_stops_at_the_first_collision(world):
+    """``validity(...).all_free`` is ``np.all`` of the batch's verdicts on either path;
+    on the penetration-first path it checks no row after the first colliding one."""
+    fast = world._penetration_first
+    Q = _configurations(world, 480, seed=7)[:, world.fetch_slice]
+    valid = world.validity(world.full_q(M.ready)[world.fetch_slice], np.arange(Q.shape[1]))
+    truth = _checker(world, np.array([world.full_q(q) for q in Q]))
+    for rate in (0.0, 1.0):  # the checker's batches, then penetration first
+        for k in range(0, len(Q), 8):
+            fast.colliding_rate = rate
+            before = world.num_checks
+            assert valid.all_free(Q[k:k + 8]) == bool(truth[k:k + 8].all())
+            checked = world.num_checks - before
+            if rate == 1.0 and not truth[k:k + 8].all():
+                assert checked == int(np.argmin(truth[k:k + 8])) + 1
+            else:
+                assert checked == 8
+    # Positive control: the batches above held collisions before their last row.
+    assert any(not truth[k:k + 7].all() for k in range(0, len(Q), 8))
+
+
+def test_a_search_is_the_same_with_all_or_nothing_checks(world):
+    """An OMPL search sees the same verdicts and spends the same budget whether edges
+    are answered by ``all_free`` (stopping early) or by whole batches."""
+    fast = world._penetration_first
+    Q = _configurations(world, 400, seed=9)
+    free = Q[_checker(world, Q)][:, world.fetch_slice]
+    idx = np.asarray(M.arm_torso)
+    posture = free[0]
+    start = free[0][idx]
+    goal = next(q[idx] for q in free[1:]  # one the straight edge cannot reach
+                if not path_valid(np.array([start, q[idx]]), world.validity(posture, idx), 0.05))
+    lo = world.plant.GetPositionLowerLimits()[world.fetch_slice][idx]
+    hi = world.plant.GetPositionUpperLimits()[world.fetch_slice][idx]
+    full = world.validity(posture, idx)
+
+    def whole(x):
+        return full(x)
+
+    whole.batch = full.batch
+    paths, checks = [], []
+    for valid in (full, whole):
+        fast.colliding_rate = 0.5
+        before = world.num_checks
+        paths.append(plan_path(lower=lo, upper=hi, is_valid=valid, start=start, goals=[goal],
+                               planner="RRTConnect", time_limit_s=60.0, edge_step=0.05, seed=5,
+                               name="all-or-nothing", check_budget=20_000))
+        checks.append(world.num_checks - before)
+    assert np.array_equal(paths[0], paths[1])
+    assert len(paths[0]) > 2  # a search, not the straight edge
+    assert checks[0] < checks[1]  # the early stops spared Drake some checks

@@ -102,12 +102,21 @@ def test_guarded_base_checks_are_the_checkers_answers(world, posture_name):
         valid = world.validity(posture, np.asarray(M.base))
         guarded = valid.batch(X)
         singles = np.array([valid(x) for x in X[:150]])
+        checks = world.num_checks
+        valid.batch(X[:600])
+        batch_checks, checks = world.num_checks - checks, world.num_checks
+        wholes = np.array([valid.all_free(X[k:k + 4]) for k in range(0, 600, 4)])
+        whole_checks = world.num_checks - checks
         truth = _checker_answers(world, posture, X)
     finally:
         if posture_name == "holding":
             world.detach(world.object_pose(held))
     assert np.array_equal(guarded, truth)
     assert np.array_equal(singles, truth[:150])
+    # All-or-nothing batches: np.all of the verdicts; a guard-seen collision needs no check.
+    assert np.array_equal(wholes, truth[:600].reshape(-1, 4).all(axis=1))
+    assert 0 < wholes.sum() < len(wholes)
+    assert whole_checks < batch_checks  # the checker saw fewer of them
     assert 0 < truth.sum() < len(X)  # both answers occur
     assert world.num_skipped - skipped > len(X) // 4  # the guard answered many itself
 
