@@ -507,7 +507,7 @@ class PlanningWorld:
         """A validity function of the ``indices`` joints, the rest held at ``posture``.
 
         It has a ``batch`` attribute: the same check for the rows of an array, in
-        parallel (see :func:`all_valid`).
+        parallel, and ``all_free``: whether all rows are free (see :func:`all_valid`).
         """
         posture = np.array(posture, float)
         indices = np.asarray(indices)
