@@ -339,6 +339,11 @@ def guarded_validity(posture: np.ndarray, indices: np.ndarray, base_q: np.ndarra
     xy = [int(np.flatnonzero(indices == k)[0]) for k in base_q[:2]]
     yaw = int(np.flatnonzero(indices == base_q[2])[0])
 
+    def ask_rows(rows: np.ndarray, first_collision_ends: bool = False) -> np.ndarray:
+        Q = np.tile(posture, (len(rows), 1))
+        Q[:, indices] = rows
+        return ask(Q, first_collision_ends)
+
     def batch(X: np.ndarray) -> np.ndarray:
         X = np.atleast_2d(np.asarray(X, float))
         g = guard()
@@ -353,9 +358,7 @@ def guarded_validity(posture: np.ndarray, indices: np.ndarray, base_q: np.ndarra
                 clear[probe] = False
         asked = ~(clear | hit)
         if asked.any():
-            Q = np.tile(posture, (int(asked.sum()), 1))
-            Q[:, indices] = X[asked]
-            out[asked] = ask(Q)
+            out[asked] = ask_rows(X[asked])
         if probe is not None:
             g.self_free = bool(out[probe])
         if clear.any():
@@ -375,9 +378,7 @@ def guarded_validity(posture: np.ndarray, indices: np.ndarray, base_q: np.ndarra
         skipped(int(np.count_nonzero(clear)))
         if clear.all():
             return True
-        Q = np.tile(posture, (int(np.count_nonzero(~clear)), 1))
-        Q[:, indices] = X[~clear]
-        return bool(np.all(ask(Q, True)))
+        return bool(np.all(ask_rows(X[~clear], True)))
 
     def valid(x: np.ndarray) -> bool:
         return bool(batch(np.asarray(x, float)[None, :])[0])

@@ -27,7 +27,6 @@ TILE_M = 0.25  # side of a floor tile
 BLOCK = 4  # tiles a side of a block, whose rows are found first
 
 
-
 @dataclass(frozen=True)
 class Rows:
     """Rounded rectangles, each measured from the pose moved by an offset in the base
