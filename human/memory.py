@@ -18,6 +18,7 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from pact_drake.embedding import EMBEDDING_DIM, embed
+from pact_drake.serial_memo import SerialMemo
 
 
 @dataclass(frozen=True)
@@ -51,6 +52,7 @@ class Memory:
     def __init__(self, config: MemoryConfig | None = None) -> None:
         self.config = config or MemoryConfig()
         self.items: list[MemoryItem] = []
+        self._item_states = SerialMemo()  # each (frozen) item's checkpoint form, made once
 
     def add(self, day: int, hour: int, kind: str, key: str, text: str) -> None:
         self.items.append(MemoryItem(day, hour, kind, key, text))
@@ -91,7 +93,7 @@ class Memory:
         return self.config.top_intents if kind == "intent" else self.config.top_tasks
 
     def state_dict(self) -> dict:
-        return {"config": asdict(self.config), "items": [asdict(i) for i in self.items]}
+        return {"config": asdict(self.config), "items": self._item_states(self.items, asdict)}
 
     def load_state_dict(self, state: dict) -> None:
         self.config = MemoryConfig(**state["config"])

@@ -26,6 +26,7 @@ Point = tuple[float, float]
 _SQRT2 = math.sqrt(2.0)
 _STEPS = ((1, 0, 1.0), (-1, 0, 1.0), (0, 1, 1.0), (0, -1, 1.0),
           (1, 1, _SQRT2), (1, -1, _SQRT2), (-1, 1, _SQRT2), (-1, -1, _SQRT2))
+_BLOCK = 24  # cells per side of the blocks a grid is rasterised in
 
 
 def scene_boxes(catalog: SceneCatalog, max_height: float = 2.0,
@@ -85,9 +86,9 @@ class NavGrid:
     footprints: Footprints
 
     def __post_init__(self) -> None:
-        # ``free`` as nested lists for A*: a Python lookup, not a numpy scalar (``free``
-        # is not changed after construction).
-        self._free_rows: list[list[bool]] = self.free.tolist()
+        # ``free`` for A*: in a ring of occupied cells, flattened to a list (a Python
+        # lookup, not a numpy scalar; ``free`` is not changed after construction).
+        self._free_padded: list[bool] = np.pad(self.free, 1).ravel().tolist()
 
     @classmethod
     def from_boxes(cls, boxes: Iterable[Box], bounds: tuple[Point, Point], radius: float,
@@ -106,10 +107,16 @@ class NavGrid:
         xs = x0 + resolution * np.arange(nx)
         ys = y0 + resolution * np.arange(ny)
         gx, gy = np.meshgrid(xs, ys, indexing="ij")
-        points = np.stack([gx.ravel(), gy.ravel()], axis=1)
-        dist = np.concatenate([footprints.distance(chunk)
-                               for chunk in np.array_split(points, max(1, len(points) // 4096))])
-        free = (dist >= radius).reshape(nx, ny)
+        free = np.empty((nx, ny), bool)
+        # Block by block, each against only the footprints that may come within
+        # ``radius`` of it: a farther one leaves every cell's verdict as it is.
+        for i in range(0, nx, _BLOCK):
+            for j in range(0, ny, _BLOCK):
+                points = np.stack([gx[i:i + _BLOCK, j:j + _BLOCK].ravel(),
+                                   gy[i:i + _BLOCK, j:j + _BLOCK].ravel()], axis=1)
+                dist = footprints.distance(points, within=radius)
+                free[i:i + _BLOCK, j:j + _BLOCK] = (dist >= radius).reshape(
+                    min(_BLOCK, nx - i), min(_BLOCK, ny - j))
         return cls((float(x0), float(y0)), float(resolution), float(radius), free, footprints)
 
     @classmethod
@@ -199,46 +206,47 @@ class NavGrid:
         if not (self._inside(start) and self._inside(goal) and self.free[start]
                 and self.free[goal]):
             return None
-        free = self._free_rows
-        gi, gj = goal
-        diagonal = _SQRT2 - 1.0
-
-        def h(i: int, j: int) -> float:
-            di, dj = abs(i - gi), abs(j - gj)
-            return max(di, dj) + diagonal * min(di, dj)
-
         nx, ny = self.free.shape
-        cost = {start: 0.0}
-        parent: dict[tuple[int, int], tuple[int, int]] = {}
-        heap = [(h(*start), 0, start)]
+        width = ny + 2
+        free = self._free_padded
+        # Cells by flat index into the grid padded with a ring of occupied cells (no
+        # bounds checks); the heap's unique counter settles every tie, so cells are
+        # expanded in the order of (f, insertion).
+        di = np.abs(np.arange(-1, nx + 1) - goal[0])[:, None].astype(float)
+        dj = np.abs(np.arange(-1, ny + 1) - goal[1])[None, :].astype(float)
+        h = (np.maximum(di, dj) + (_SQRT2 - 1.0) * np.minimum(di, dj)).ravel().tolist()
+        cost = [math.inf] * len(free)
+        parent: dict[int, int] = {}
+        closed = bytearray(len(free))
+        steps = [(di * width + dj, di * width, dj, step) for di, dj, step in _STEPS]
+        s0 = (start[0] + 1) * width + start[1] + 1
+        g1 = (goal[0] + 1) * width + goal[1] + 1
+        cost[s0] = 0.0
+        heap = [(h[s0], 0, s0)]
         count = 0
-        closed = set()
         push, pop = heapq.heappush, heapq.heappop
         while heap:
-            _, _, c = pop(heap)
-            if c in closed:
+            c = pop(heap)[2]
+            if closed[c]:
                 continue
-            if c == goal:
+            if c == g1:
                 path = [c]
                 while path[-1] in parent:
                     path.append(parent[path[-1]])
-                return path[::-1]
-            closed.add(c)
-            ci, cj = c
+                return [(k // width - 1, k % width - 1) for k in reversed(path)]
+            closed[c] = 1
             g0 = cost[c]
-            for di, dj, step in _STEPS:
-                ni, nj = ci + di, cj + dj
-                if not (0 <= ni < nx and 0 <= nj < ny) or not free[ni][nj]:
-                    continue
-                n = (ni, nj)
-                if n in closed or (di and dj and not (free[ni][cj] and free[ci][nj])):
+            for offset, row, col, step in steps:
+                n = c + offset
+                if not free[n] or closed[n] or (row and col and not (free[c + row]
+                                                                       and free[c + col])):
                     continue
                 g = g0 + step
-                if g < cost.get(n, math.inf):
+                if g < cost[n]:
                     cost[n] = g
                     parent[n] = c
                     count += 1
-                    push(heap, (g + h(ni, nj), count, n))
+                    push(heap, (g + h[n], count, n))
         return None
 
     def shortcut(self, path: Sequence[Point]) -> list[Point]:

@@ -20,6 +20,8 @@ import numpy as np
 import torch
 from torch import nn
 
+from .optimizer import ForeachAdam
+
 
 class ScoringMLP(nn.Module):
     """features (n, d) -> logit (n,)."""
@@ -143,10 +145,9 @@ class LearnedScorer:
         with torch.random.fork_rng(devices=[]):
             torch.manual_seed(self.seed * 1000 + round_index * 10 + salt)
             model = ScoringMLP(self.input_dim, self.hyper.hidden, self.hyper.dropout)
-            # foreach: the multi-tensor update, the same bits as the per-tensor one (the
-            # default on CPU) and a faster optimiser step for these small models.
-            optim = torch.optim.AdamW(model.parameters(), lr=self.hyper.lr,
-                                      weight_decay=self.hyper.weight_decay, foreach=True)
+            # AdamW's multi-tensor update (reasoning.optimizer: the bits of torch.optim's).
+            optim = ForeachAdam(model.parameters(), lr=self.hyper.lr,
+                                weight_decay=self.hyper.weight_decay, decoupled_weight_decay=True)
             loss_fn = nn.BCEWithLogitsLoss()
             shuffle = torch.Generator().manual_seed(self.seed * 7919 + round_index * 10 + salt)
             model.train()

@@ -60,3 +60,23 @@ def test_state_round_trip():
     other = Memory(MemoryConfig(decay=0.5))
     other.load_state_dict(mem.state_dict())
     assert other.items == mem.items and other.config == mem.config
+
+
+def test_state_after_adds_and_forgetting_is_every_item_as_it_is_now():
+    """Items' checkpoint forms are made once each; the state is still the whole memory,
+    after items are added and forgotten, and loads back to the same items."""
+    from dataclasses import asdict
+
+    mem = Memory()
+    for hour in (9, 10, 11):
+        mem.add(0, hour, "task", f"k{hour}", f"task at {hour}")
+    first = mem.state_dict()
+    mem.forget_from(0, 10)
+    mem.add(0, 10, "intent", "again", "a new ten o'clock")
+    state = mem.state_dict()
+    assert state["items"] == [asdict(i) for i in mem.items]
+    assert [i["key"] for i in state["items"]] == ["k9", "again"]
+    assert [i["key"] for i in first["items"]] == ["k9", "k10", "k11"]  # not changed since
+    other = Memory()
+    other.load_state_dict(state)
+    assert other.items == mem.items

@@ -9,6 +9,7 @@ deeper than 1 cm; the old straight-line walk (``plan_walks=False``) does penetra
 
 from __future__ import annotations
 
+import heapq
 import math
 
 import numpy as np
@@ -92,6 +93,87 @@ def test_the_grid_check_of_many_ends_at_once_is_the_pairwise_one():
         assert not many[-2]
         answers += many.tolist()
     assert 0.1 < np.mean(answers) < 0.9  # both answers, often
+
+
+def _grid_of_every_footprint(grid: NavGrid) -> np.ndarray:
+    """``free`` as the grid was rasterised before blocks: every cell against every box."""
+    nx, ny = grid.free.shape
+    gx, gy = np.meshgrid(grid.origin[0] + grid.resolution * np.arange(nx),
+                         grid.origin[1] + grid.resolution * np.arange(ny), indexing="ij")
+    points = np.stack([gx.ravel(), gy.ravel()], axis=1)
+    return (grid.footprints.distance(points) >= grid.radius).reshape(nx, ny)
+
+
+@pytest.mark.parametrize("scene", ["apartment", "townhouse"])
+def test_the_grid_rasterised_in_blocks_is_the_grid_of_every_footprint(scene, monkeypatch):
+    catalog = load_scene(scene)
+    for radius in (0.42, 0.27, 0.0):
+        grid = NavGrid.for_scene(catalog, radius)
+        assert np.array_equal(grid.free, _grid_of_every_footprint(grid))
+    # Positive control: blocks that keep only the footprints within half the radius
+    # mark cells free that are not.
+    footprints = type(grid.footprints)
+    distance = footprints.distance
+    monkeypatch.setattr(footprints, "distance", lambda self, p, within=None: distance(
+        self, p, None if within is None else within / 2))
+    tight = NavGrid.for_scene(catalog, 0.42)
+    assert not np.array_equal(tight.free, _grid_of_every_footprint(tight))
+
+
+def _astar_by_cell_tuples(grid: NavGrid, start, goal, lifo: bool = False):
+    """A* as the walk planner ran it before flat indices: cells as tuples, the octile
+    heuristic by a function, ties by insertion order (``lifo``: the latest first)."""
+    if not (grid._inside(start) and grid._inside(goal) and grid.free[start] and grid.free[goal]):
+        return None
+    free, (nx, ny) = grid.free.tolist(), grid.free.shape
+    gi, gj = goal
+
+    def h(i, j):
+        di, dj = abs(i - gi), abs(j - gj)
+        return max(di, dj) + (math.sqrt(2.0) - 1.0) * min(di, dj)
+
+    steps = ((1, 0, 1.0), (-1, 0, 1.0), (0, 1, 1.0), (0, -1, 1.0), (1, 1, math.sqrt(2.0)),
+             (1, -1, math.sqrt(2.0)), (-1, 1, math.sqrt(2.0)), (-1, -1, math.sqrt(2.0)))
+    cost, parent, closed, count = {start: 0.0}, {}, set(), 0
+    heap = [(h(*start), 0, start)]
+    while heap:
+        _, _, c = heapq.heappop(heap)
+        if c in closed:
+            continue
+        if c == goal:
+            path = [c]
+            while path[-1] in parent:
+                path.append(parent[path[-1]])
+            return path[::-1]
+        closed.add(c)
+        for di, dj, step in steps:
+            n = (c[0] + di, c[1] + dj)
+            if not (0 <= n[0] < nx and 0 <= n[1] < ny) or not free[n[0]][n[1]] or n in closed:
+                continue
+            if di and dj and not (free[n[0]][c[1]] and free[c[0]][n[1]]):
+                continue
+            g = cost[c] + step
+            if g < cost.get(n, math.inf):
+                cost[n], parent[n] = g, c
+                count += 1
+                heapq.heappush(heap, (g + h(*n), -count if lifo else count, n))
+    return None
+
+
+def test_astar_finds_the_paths_of_the_search_by_cell_tuples():
+    differ_if_ties_differ = 0
+    for scene, radius in (("apartment", 0.42), ("family_house", 0.27)):
+        grid = NavGrid.for_scene(load_scene(scene), radius)
+        free = np.argwhere(grid.free)
+        rng = np.random.default_rng(8)
+        for _ in range(30):
+            a, b = (tuple(int(v) for v in free[rng.integers(len(free))]) for _ in range(2))
+            path = grid.astar(a, b)
+            assert path == _astar_by_cell_tuples(grid, a, b)
+            differ_if_ties_differ += path != _astar_by_cell_tuples(grid, a, b, lifo=True)
+        assert grid.astar((0, 0), tuple(free[0])) is None  # a start off the free cells
+    # Positive control: ties broken the other way give other (equally short) paths.
+    assert differ_if_ties_differ > 0
 
 
 def test_plan_steps_out_of_a_tight_start_and_into_a_tight_goal():

@@ -232,9 +232,10 @@ def test_vocabulary_reads_only_public_fields(vocabulary):
     assert vocabulary.for_collaboration(CollaborationType.PICK_PLACE) == vocabulary.intents
 
 
-def test_nightly_training_gives_the_same_bits_as_the_per_tensor_update(monkeypatch):
-    """The heads train with AdamW's multi-tensor update (foreach, for speed); it must
-    give the weights the per-tensor update (CPU's default) gives, bit for bit, so
+def test_nightly_training_gives_the_same_bits_as_torch_optims_adamw(monkeypatch):
+    """The heads train with ``reasoning.optimizer.ForeachAdam`` (AdamW's multi-tensor
+    update without torch.optim's wrappers, for speed); it must give the weights that
+    ``torch.optim.AdamW``'s per-tensor update (CPU's default) gives, bit for bit, so
     records do not depend on that choice (or on a torch that changes it)."""
     import torch
     from pact_drake.reasoning import head_model
@@ -254,17 +255,21 @@ def test_nightly_training_gives_the_same_bits_as_the_per_tensor_update(monkeypat
         return [scorer.weight] + [p.detach().clone() for p in scorer.model.parameters()]
 
     used = []
-    real = torch.optim.AdamW
+    real = head_model.ForeachAdam
 
     def spy(*args, **kwargs):
-        used.append(kwargs.get("foreach"))
+        used.append(kwargs.get("decoupled_weight_decay"))
         return real(*args, **kwargs)
 
-    monkeypatch.setattr(head_model.torch.optim, "AdamW", spy)
+    monkeypatch.setattr(head_model, "ForeachAdam", spy)
     fast = trained()
-    monkeypatch.setattr(head_model.torch.optim, "AdamW",
-                        lambda *a, **k: real(*a, **{**k, "foreach": False}))
+
+    def torch_adamw(params, *, lr, weight_decay, decoupled_weight_decay):
+        assert decoupled_weight_decay
+        return torch.optim.AdamW(params, lr=lr, weight_decay=weight_decay, foreach=False)
+
+    monkeypatch.setattr(head_model, "ForeachAdam", torch_adamw)
     plain = trained()
-    assert used and all(used)  # the fast one did use the multi-tensor update
+    assert used and all(used)  # the fast one did use ForeachAdam, as AdamW
     assert fast[0] == plain[0]
     assert all(torch.equal(a, b) for a, b in zip(fast[1:], plain[1:], strict=True))

@@ -39,7 +39,7 @@ from multiprocessing.connection import wait
 from pathlib import Path
 from typing import Any
 
-from pact_drake.run.protocol import EpisodeSpec
+from pact_drake.run.protocol import EpisodeSpec, protocol_steps
 
 
 @dataclass
@@ -144,10 +144,11 @@ def _death(exitcode: int | None) -> str:
 
 def _run_local(dicts: list[dict[str, Any]], out: str, resume: bool, workers: int,
                runner: Callable, done: Callable[[int, dict[str, Any]], None],
-               retries: int = 1) -> None:
-    """Every spec in its own spawn process, ``workers`` at a time; crashes retried."""
+               order: list[int], retries: int = 1) -> None:
+    """Every spec in its own spawn process, ``workers`` at a time, started in ``order``;
+    crashes retried."""
     ctx = mp.get_context("spawn")
-    queue = list(range(len(dicts)))
+    queue = list(order)
     attempts = dict.fromkeys(queue, 0)
     running: dict[Any, tuple[int, Any, Any]] = {}  # sentinel -> (index, process, conn)
     results: dict[Any, dict[str, Any]] = {}  # sentinel -> result received
@@ -195,6 +196,13 @@ def _run_local(dicts: list[dict[str, Any]], out: str, resume: bool, workers: int
                               f"({attempts[i]} attempts)"})
 
 
+def longest_first(specs: Sequence[EpisodeSpec]) -> list[int]:
+    """Indices of ``specs``, the episodes with the most steps first (ties in the given
+    order): the long ones do not end a parallel sweep alone. Each episode's records
+    are its own, so the order changes only when each one finishes."""
+    return sorted(range(len(specs)), key=lambda i: -protocol_steps([specs[i]]))
+
+
 def describe_sweep(specs: Sequence[EpisodeSpec], scenarios: Sequence[Any],
                    out_dir: str | Path) -> list[str]:
     """The lines of a dry run: each episode's run folder, days x steps, fidelity, then
@@ -234,7 +242,7 @@ ENV_PREFIXES = ("PACT_", "OPENAI_", "HF_", "TRANSFORMERS_")  # sent with every R
 
 
 def _run_ray(address: str, dicts: list[dict[str, Any]], out: str, resume: bool, log: str,
-             done: Callable[[int, dict[str, Any]], None]) -> None:
+             done: Callable[[int, dict[str, Any]], None], order: list[int]) -> None:
     """Every spec as a Ray task on the cluster at ``address``; lost workers retried."""
     ray = _ray(address)
     env = {k: v for k, v in os.environ.items() if k.startswith(ENV_PREFIXES)}
@@ -242,7 +250,7 @@ def _run_ray(address: str, dicts: list[dict[str, Any]], out: str, resume: bool, 
     try:
         remote = ray.remote(num_cpus=1, max_calls=1, max_retries=RAY_RETRIES,
                             retry_exceptions=False)(_ray_run_spec)
-        pending = {remote.remote(d, out, resume, log): i for i, d in enumerate(dicts)}
+        pending = {remote.remote(dicts[i], out, resume, log): i for i in order}
         while pending:
             ready, _ = ray.wait(list(pending), num_returns=1)
             for ref in ready:
@@ -302,13 +310,14 @@ def run_specs(
             if r["error"]:
                 bar.write(f"episode {r['run_dir']} failed: {r['error'].splitlines()[0]}")
 
+    order = longest_first(specs)
     try:
         if ray_address is not None:
-            _run_ray(ray_address, dicts, str(Path(out).resolve()), resume, log, done)
+            _run_ray(ray_address, dicts, str(Path(out).resolve()), resume, log, done, order)
         else:
             # Every episode in a fresh spawn process (one per task), serial or not:
             # identical conditions whatever the worker count.
-            _run_local(dicts, out, resume, workers, runner, done)
+            _run_local(dicts, out, resume, workers, runner, done, order)
     finally:
         if bar is not None:
             bar.close()

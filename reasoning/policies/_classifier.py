@@ -21,6 +21,7 @@ import numpy as np
 import torch
 from pact_drake.reasoning.ask_features import FEATURE_DIM, ask_features, check_features
 from pact_drake.reasoning.ask_policy import AskContext, AskDecision, AskPolicy
+from pact_drake.reasoning.optimizer import ForeachAdam
 from pact_drake.reasoning.policies._common import (
     PolicyCheckpointError,
     check_costs,
@@ -84,9 +85,9 @@ class ClassifierAskPolicy(AskPolicy):
         self.cfg = classifier_config or _classifier_config_from(config)
         self.generator = torch.Generator().manual_seed(policy_seed(seed, stage, self.name))
         self.model = make_mlp(FEATURE_DIM, self.cfg.hidden, self.cfg.n_hidden, 1, self.generator)
-        self.optimizer = torch.optim.AdamW(  # foreach: the same bits, faster on CPU
+        self.optimizer = ForeachAdam(
             self.model.parameters(), lr=self.cfg.learning_rate, weight_decay=self.cfg.weight_decay,
-            foreach=True,
+            decoupled_weight_decay=True,
         )
         self.obs_mean = np.zeros(FEATURE_DIM, np.float64)
         self.obs_std = np.ones(FEATURE_DIM, np.float64)

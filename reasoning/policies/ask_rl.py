@@ -40,6 +40,7 @@ import numpy as np
 import torch
 from pact_drake.reasoning.ask_features import FEATURE_DIM, ask_features, check_features
 from pact_drake.reasoning.ask_policy import AskContext, AskDecision, AskPolicy
+from pact_drake.reasoning.optimizer import ForeachAdam
 from pact_drake.reasoning.policies._common import (
     PolicyCheckpointError,
     check_costs,
@@ -151,9 +152,8 @@ class PPOLearner:
         self.cfg = cfg
         self.generator = torch.Generator().manual_seed(seed)
         self.agent = ActorCritic(cfg, self.generator)
-        self.optimizer = torch.optim.Adam(  # foreach: the same bits, faster on CPU
-            self.agent.parameters(), lr=cfg.learning_rate, eps=cfg.adam_eps, foreach=True
-        )
+        self.optimizer = ForeachAdam(self.agent.parameters(), lr=cfg.learning_rate,
+                                     eps=cfg.adam_eps)
         self.obs_rms = RunningMeanStd(FEATURE_DIM)
         self.buffer: list[tuple[np.ndarray, int, float, float, float]] = []
         self.raw_obs: list[np.ndarray] = []
