@@ -19,6 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 import torch
 from torch import nn
+from torch.nn import functional as F
 
 from .optimizer import ForeachAdam
 
@@ -33,7 +34,12 @@ class ScoringMLP(nn.Module):
         )
 
     def forward(self, x: torch.Tensor) -> torch.Tensor:
-        return self.net(x).squeeze(-1)
+        # The layers' own operations, called directly (the same as ``self.net(x)``,
+        # without four module calls at every minibatch).
+        first, _, dropout, last = self.net
+        hidden = F.dropout(F.relu(F.linear(x, first.weight, first.bias)), dropout.p,
+                           self.training)
+        return F.linear(hidden, last.weight, last.bias).squeeze(-1)
 
 
 def check_finite(features: np.ndarray, what: str) -> None:
@@ -148,7 +154,6 @@ class LearnedScorer:
             # AdamW's multi-tensor update (reasoning.optimizer: the bits of torch.optim's).
             optim = ForeachAdam(model.parameters(), lr=self.hyper.lr,
                                 weight_decay=self.hyper.weight_decay, decoupled_weight_decay=True)
-            loss_fn = nn.BCEWithLogitsLoss()
             shuffle = torch.Generator().manual_seed(self.seed * 7919 + round_index * 10 + salt)
             model.train()
             first = last = float("nan")
@@ -158,7 +163,7 @@ class LearnedScorer:
                 for start in range(0, n, self.hyper.batch_size):
                     idx = order[start:start + self.hyper.batch_size]
                     optim.zero_grad()
-                    loss = loss_fn(model(x[idx]), y[idx])
+                    loss = F.binary_cross_entropy_with_logits(model(x[idx]), y[idx])
                     loss.backward()
                     optim.step()
                     total += float(loss.detach()) * len(idx)

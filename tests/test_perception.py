@@ -122,6 +122,43 @@ def _clip(cat, task, seed=0):
     return clip_for_task(task, cat, KINDS, cat.person_start, seed)
 
 
+def _blocked_on_stacked_axes(occ: Occluders, origin, points, shrink: float = 0.005):
+    """The slab test as it was written first: all three axes at once on (N, B, 3)."""
+    pts, o = np.asarray(points, float), np.asarray(origin, float)
+    near = np.linalg.norm(occ.centers - o, axis=1) <= (
+        np.linalg.norm(pts - o, axis=1).max() + np.linalg.norm(occ.halves, axis=1))
+    c, s = np.cos(occ.yaws[near]), np.sin(occ.yaws[near])
+    h = np.maximum(occ.halves[near] - shrink, 1e-4)
+    do, d = o - occ.centers[near], pts - o
+    a = np.stack([c * do[:, 0] + s * do[:, 1], -s * do[:, 0] + c * do[:, 1], do[:, 2]], -1)
+    dl = np.stack([c * d[:, None, 0] + s * d[:, None, 1], -s * d[:, None, 0] + c * d[:, None, 1],
+                   np.broadcast_to(d[:, None, 2], (len(pts), len(c)))], -1)
+    inv = 1.0 / np.where(np.abs(dl) < 1e-12, 1e-12, dl)
+    t1, t2 = (-h - a) * inv, (h - a) * inv
+    t_in = np.maximum(np.minimum(t1, t2).max(axis=-1), 0.0)
+    t_out = np.minimum(np.maximum(t1, t2).min(axis=-1), 1.0)
+    return (t_in <= t_out).any(axis=-1)
+
+
+@pytest.mark.parametrize("scene", ["apartment", "loft"])
+def test_the_slab_test_axis_by_axis_is_the_stacked_one(scene):
+    occ = Occluders.of_scene(load_scene(scene))
+    lo, hi = occ.centers.min(axis=0), occ.centers.max(axis=0)
+    rng = np.random.default_rng(2)
+    verdicts, wider = [], 0
+    for _ in range(60):
+        origin = np.array([*rng.uniform(lo[:2], hi[:2]), rng.uniform(0.9, 1.6)])
+        pts = np.column_stack([rng.uniform(lo[:2], hi[:2], (40, 2)), rng.uniform(0, 1.8, 40)])
+        pts[:4, 0] = origin[0]  # rays with no x or no z component
+        pts[4:8, 2] = origin[2]
+        got = occ.blocked(origin, pts)
+        assert got.tolist() == _blocked_on_stacked_axes(occ, origin, pts).tolist()
+        verdicts += got.tolist()
+        wider += int((got != _blocked_on_stacked_axes(occ, origin, pts, shrink=-0.2)).sum())
+    assert 0.2 < np.mean(verdicts) < 0.9  # both verdicts, often
+    assert wider > 0  # positive control: boxes 20 cm larger block other rays
+
+
 def test_tracker_noise_visibility_and_seed():
     cat = load_scene("apartment")
     clip = _clip(cat, _type2_task(cat))

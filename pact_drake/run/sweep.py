@@ -27,6 +27,7 @@ from __future__ import annotations
 
 import contextlib
 import functools
+import logging
 import multiprocessing as mp
 import os
 import signal
@@ -131,6 +132,17 @@ def _child(conn, runner: Callable, spec_dict: dict[str, Any], out_dir: str,
                   "error": f"{type(exc).__name__}: {exc}\n{traceback.format_exc()}"}
     conn.send(result)
     conn.close()
+    _end_worker()
+
+
+def _end_worker() -> None:
+    """End a worker without the interpreter's teardown (about 0.4 s once torch is
+    loaded): the episode has closed its files and the result is sent."""
+    for stream in (sys.stdout, sys.stderr):
+        with contextlib.suppress(Exception):
+            stream.flush()
+    logging.shutdown()
+    os._exit(0)
 
 
 def _death(exitcode: int | None) -> str:

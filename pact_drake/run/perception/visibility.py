@@ -90,16 +90,23 @@ class Occluders:
         c, s = self._cos[near], self._sin[near]
         centers, h = self.centers[near], np.maximum(self.halves[near] - shrink, 1e-4)
         do = o - centers  # (B, 3)
-        a = np.stack([c * do[:, 0] + s * do[:, 1], -s * do[:, 0] + c * do[:, 1], do[:, 2]], -1)
         d = pts - o  # (N, 3): the same direction in every box frame but rotated
-        dl = np.stack([c * d[:, None, 0] + s * d[:, None, 1],
-                       -s * d[:, None, 0] + c * d[:, None, 1],
-                       np.broadcast_to(d[:, None, 2], (len(pts), len(c)))], -1)  # (N, B, 3)
-        dl = np.where(np.abs(dl) < 1e-12, 1e-12, dl)
-        inv = 1.0 / dl
-        t1, t2 = (-h - a) * inv, (h - a) * inv
-        t_in = np.maximum(np.minimum(t1, t2).max(axis=-1), 0.0)
-        t_out = np.minimum(np.maximum(t1, t2).min(axis=-1), 1.0)
+        dx, dy = d[:, None, 0], d[:, None, 1]
+        # The slab test one axis at a time on (N, B) arrays (z, the same in every box
+        # frame, with the direction on (N, 1)): each element's arithmetic is that of all
+        # three axes at once on (N, B, 3), without building the stacked arrays.
+        slabs = ((c * do[:, 0] + s * do[:, 1], c * dx + s * dy, h[:, 0]),
+                 (-s * do[:, 0] + c * do[:, 1], -s * dx + c * dy, h[:, 1]),
+                 (do[:, 2], d[:, None, 2], h[:, 2]))
+        t_in = t_out = None
+        for a, dl, half in slabs:
+            inv = 1.0 / np.where(np.abs(dl) < 1e-12, 1e-12, dl)
+            t1, t2 = (-half - a) * inv, (half - a) * inv
+            lo, hi = np.minimum(t1, t2), np.maximum(t1, t2)
+            t_in = lo if t_in is None else np.maximum(t_in, lo)
+            t_out = hi if t_out is None else np.minimum(t_out, hi)
+        t_in = np.maximum(t_in, 0.0)
+        t_out = np.minimum(t_out, 1.0)
         return (t_in <= t_out).any(axis=-1)
 
     @functools.cached_property
