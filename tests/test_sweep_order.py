@@ -32,3 +32,19 @@ def test_a_sweep_runs_longest_first_and_reports_in_spec_order(tmp_path):
     outcomes = run_specs(specs, tmp_path, workers=1, progress=False, runner=note_start)
     assert (tmp_path / "started").read_text().split() == ["1", "2", "0"]
     assert [o.spec.seed for o in outcomes] == [0, 1, 2]
+
+
+def print_unflushed(spec_dict: dict, out_dir: str, resume: bool) -> dict:
+    """A runner whose last words sit in stdout's buffer when it returns."""
+    print(f"worker of seed {spec_dict['seed']} done", end="")
+    return note_start(spec_dict, out_dir, resume)
+
+
+def test_a_worker_ends_quickly_without_losing_its_output(tmp_path, capfd, monkeypatch):
+    """Workers skip the interpreter's teardown once the result is sent; what they wrote
+    is flushed first (stdout is a file here and, without PYTHONUNBUFFERED, buffered)."""
+    monkeypatch.delenv("PYTHONUNBUFFERED", raising=False)
+    outcomes = run_specs([_spec(0, 1)], tmp_path, workers=1, progress=False,
+                         runner=print_unflushed)
+    assert outcomes[0].error is None
+    assert "worker of seed 0 done" in capfd.readouterr().out
