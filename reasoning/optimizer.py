@@ -16,6 +16,8 @@ from typing import Any
 
 import torch
 
+UNSUPPORTED = ("amsgrad", "maximize", "capturable", "differentiable", "fused")
+
 
 class ForeachAdam:
     """Adam (``decoupled_weight_decay=False``) or AdamW (True) on one parameter group."""
@@ -100,6 +102,10 @@ class ForeachAdam:
         if len(groups[0]["params"]) != len(self.params):
             raise ValueError("loaded state dict contains a parameter group that doesn't match "
                              "the size of optimizer's group")
+        unsupported = [k for k in UNSUPPORTED if groups[0].get(k)]
+        if unsupported:
+            raise ValueError(f"loaded state dict uses {', '.join(unsupported)}, which this "
+                             "optimizer does not perform")
         by_id = dict(zip(groups[0]["params"], self.params, strict=True))
         state = {}
         for key, saved in state_dict["state"].items():

@@ -89,6 +89,9 @@ def test_a_state_of_other_parameters_is_refused():
     large = ForeachAdam(nn.Sequential(nn.Linear(3, 2), nn.Linear(2, 1)).parameters())
     with pytest.raises(ValueError, match="doesn't match the size"):
         small.load_state_dict(large.state_dict())
+    amsgrad = torch.optim.Adam(nn.Linear(3, 2).parameters(), amsgrad=True).state_dict()
+    with pytest.raises(ValueError, match="uses amsgrad"):
+        small.load_state_dict(amsgrad)
     with pytest.raises(ValueError, match="empty parameter list"):
         ForeachAdam([])
     with pytest.raises(ValueError, match="betas"):
