@@ -212,9 +212,10 @@ class NavGrid:
         # Cells by flat index into the grid padded with a ring of occupied cells (no
         # bounds checks); the heap's unique counter settles every tie, so cells are
         # expanded in the order of (f, insertion).
-        di = np.abs(np.arange(-1, nx + 1) - goal[0])[:, None].astype(float)
-        dj = np.abs(np.arange(-1, ny + 1) - goal[1])[None, :].astype(float)
-        h = (np.maximum(di, dj) + (_SQRT2 - 1.0) * np.minimum(di, dj)).ravel().tolist()
+        rows_off = np.abs(np.arange(-1, nx + 1) - goal[0])[:, None].astype(float)
+        cols_off = np.abs(np.arange(-1, ny + 1) - goal[1])[None, :].astype(float)
+        h = (np.maximum(rows_off, cols_off)
+             + (_SQRT2 - 1.0) * np.minimum(rows_off, cols_off)).ravel().tolist()
         cost = [math.inf] * len(free)
         parent: dict[int, int] = {}
         closed = bytearray(len(free))

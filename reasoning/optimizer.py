@@ -34,13 +34,17 @@ class ForeachAdam:
                                 ("weight_decay", weight_decay, weight_decay >= 0.0)):
             if not ok:
                 raise ValueError(f"Invalid {name}: {value}")
-        self.params = params
         self.param_groups = [{
             "lr": lr, "betas": (float(betas[0]), float(betas[1])), "eps": eps,
             "weight_decay": weight_decay, "amsgrad": False, "maximize": False,
             "foreach": True, "capturable": False, "differentiable": False, "fused": None,
             "decoupled_weight_decay": decoupled_weight_decay, "params": params}]
         self.state: dict[torch.Tensor, dict[str, torch.Tensor]] = {}
+
+    @property
+    def params(self) -> list[torch.Tensor]:
+        """The parameters, in order (the one group's)."""
+        return self.param_groups[0]["params"]
 
     def zero_grad(self) -> None:
         for p in self.params:
