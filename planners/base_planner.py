@@ -145,7 +145,6 @@ class BasePlanner:
         goal[2] = unwrap_goal_yaw(start[2], goal[2])
         posture = np.array(q_fetch, float)
         base_only = np.asarray(m.base)
-        base_torso = np.append(base_only, m.torso[0])
         valid_base = self.world.validity(posture, base_only)
 
         route = self._route(start, goal, valid_base, edge_step, name)
@@ -166,14 +165,29 @@ class BasePlanner:
             if abs(target - torso_now) > 1e-4:
                 with_torso = add_torso(traj, torso_now, target, self.torso_velocity,
                                        self.torso_velocity * self.config.accel_scale)
-                valid_torso = self.world.validity(posture, base_torso)
                 samples = sample_trajectory(with_torso, self.config.check_step_s)
-                if all_valid(samples, valid_torso):
-                    traj, indices = with_torso, base_torso
+                if self._torso_samples_free(posture, samples, target):
+                    traj, indices = with_torso, np.append(base_only, m.torso[0])
                     path = _with_torso_column(poses, traj)
         timed = RetimeResult(traj, traj.end_time() - traj.start_time(), "turn-drive-turn",
                              time.perf_counter() - timing_started)
         return BasePlan(path, timed, time.perf_counter() - started, indices)
+
+    def _torso_samples_free(self, posture: np.ndarray, samples: np.ndarray, target: float
+                            ) -> bool:
+        """Whether every (x, y, yaw, torso) sample is free, ``posture`` giving the other
+        joints. The samples whose torso is at ``target`` already are asked of the base's
+        validity in the posture with the torso there (the same configurations, through
+        the planar guard); the others, with the torso on its way, of the checker."""
+        m = self.model
+        settled = samples[:, 3] == target
+        moving = samples[~settled]
+        if len(moving) and not all_valid(moving, self.world.validity(
+                posture, np.append(np.asarray(m.base), m.torso[0]))):
+            return False
+        at_target = np.array(posture, float)
+        at_target[m.torso[0]] = target
+        return all_valid(samples[settled, :3], self.world.validity(at_target, np.asarray(m.base)))
 
     def _route(self, start: np.ndarray, goal: np.ndarray, valid, edge_step: float,
                name: str) -> np.ndarray:

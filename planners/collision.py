@@ -535,7 +535,7 @@ class PlanningWorld:
         after any shape change (or a change of padding)."""
 
         def guard() -> PlanarGuard | None:
-            padding = float(np.max(self.checker.GetPaddingMatrix()))
+            padding = self.checker.GetPaddingMatrix().tobytes()  # (18 x 18 here: 2 us)
             return self._guards.get(posture, self._geometry_version, padding, self._build_guard)
 
         def skipped(n: int) -> None:
@@ -544,7 +544,8 @@ class PlanningWorld:
 
         return guarded_validity(posture, indices, self._base_q, guard, self.are_free, skipped)
 
-    def _build_guard(self, posture: np.ndarray, padding: float) -> PlanarGuard | None:
+    def _build_guard(self, posture: np.ndarray) -> PlanarGuard | None:
+        padding = float(np.max(self.checker.GetPaddingMatrix()))
         at_origin = np.array(posture, float)
         at_origin[self._base_q] = 0.0
         self.checker.UpdateContextPositions(self._model_context, self.full_q(at_origin))

@@ -20,6 +20,7 @@ OMPL facts this module relies on (OMPL 2.0.1, nanobind bindings):
 from __future__ import annotations
 
 import atexit
+import functools
 import hashlib
 import os
 import sys
@@ -367,9 +368,16 @@ def _edge_valid(
     samples = a + np.outer(np.arange(1, n + 1) / n, b - a)
     if n <= COARSE_FIRST:
         return all_valid(samples, is_valid)
+    coarse, rest = _coarse_first(n)
+    return all_valid(samples[coarse], is_valid) and all_valid(samples[rest], is_valid)
+
+
+@functools.lru_cache(maxsize=1024)
+def _coarse_first(n: int) -> tuple[np.ndarray, np.ndarray]:
+    """The indices of COARSE_FIRST of ``n`` edge samples spread along it, and the rest's."""
     coarse = np.zeros(n, bool)
     coarse[np.linspace(0, n - 1, COARSE_FIRST).round().astype(int)] = True
-    return all_valid(samples[coarse], is_valid) and all_valid(samples[~coarse], is_valid)
+    return np.flatnonzero(coarse), np.flatnonzero(~coarse)
 
 
 def path_valid(path: np.ndarray, is_valid: Callable[[np.ndarray], bool], step: float) -> bool:

@@ -136,6 +136,31 @@ def shadow(shape: Shape, X_WG: RigidTransform) -> Shadow | None:
     return None
 
 
+def _part_pairs(robot: list[Shadow], others: list[Shadow], padding: float
+                ) -> tuple[RoundedRects, np.ndarray]:
+    """Each robot part's disc (about its shadow's centre, in the base frame) paired with
+    the shadows whose heights come within the padding of its own: the shadow grown by
+    the part's radius, and the part's centre, part after part (shadows in order)."""
+    def arrays(shadows: list[Shadow]) -> tuple[np.ndarray, ...]:
+        return (np.array([s.rect[0] for s in shadows], float).reshape(-1, 2),
+                np.array([s.rect[1] for s in shadows], float).reshape(-1, 2),
+                np.array([s.rect[2] for s in shadows], float),
+                np.array([s.rect[3] for s in shadows], float),
+                np.array([s.z_lo for s in shadows], float),
+                np.array([s.z_hi for s in shadows], float))
+
+    p_centre, p_half, _, p_radius, p_lo, p_hi = arrays(robot)
+    o_centre, o_half, o_yaw, o_radius, o_lo, o_hi = arrays(others)
+    reach = np.hypot(p_half[:, 0], p_half[:, 1]) + p_radius
+    near = ((o_hi[None, :] >= (p_lo - padding - SAFETY_M)[:, None])
+            & (o_lo[None, :] <= (p_hi + padding + SAFETY_M)[:, None]))
+    part, other = np.nonzero(near)
+    yaw = o_yaw[other]
+    pairs = RoundedRects(o_centre[other], o_half[other], np.cos(yaw), np.sin(yaw),
+                         o_radius[other] + reach[part])
+    return pairs, p_centre[part]
+
+
 class PlanarGuard:
     """The clear and hit verdicts of base-only queries (see the module docstring).
 
@@ -172,18 +197,7 @@ class PlanarGuard:
         # Each robot part bounded by a disc about its shadow's centre (in the base
         # frame), paired with the scene shadows whose heights come within the padding
         # of its own: one rounded rectangle per pair, grown by the part's radius.
-        pairs, centres = [], []
-        for part in robot:
-            centre, half, _yaw, r = part.rect
-            reach = float(np.hypot(*half)) + r
-            for other in others:
-                if other.z_hi >= part.z_lo - padding - SAFETY_M \
-                        and other.z_lo <= part.z_hi + padding + SAFETY_M:
-                    c, h, yaw, rr = other.rect
-                    pairs.append((c, h, yaw, rr + reach))
-                    centres.append(centre)
-        self.pairs = RoundedRects.of(pairs)
-        self.pair_centres = np.array(centres, float).reshape(-1, 2)
+        self.pairs, self.pair_centres = _part_pairs(robot, others, padding)
         self.part_needed = padding + SAFETY_M
         self.tiles = TiledTests(self._rows(), self._extent(), len(self.pair_centres) > 0)
 
@@ -311,18 +325,31 @@ def build_guard(plant, checker, model_context, version: int, padding: float,
 
 
 class GuardCache:
-    """The guard of the last posture asked for, while the geometry and padding stay."""
+    """The guards of the last few postures asked for (``size``), while the geometry and
+    the padding stay: a base motion that raises the torso asks for two."""
 
-    def __init__(self) -> None:
-        self._key: tuple | None = None
-        self._guard: PlanarGuard | None = None
+    def __init__(self, size: int = 3) -> None:
+        self.size = size
+        self._guards: dict[tuple, PlanarGuard | None] = {}
+        self._last: tuple | None = None
 
-    def get(self, posture: np.ndarray, version: int, padding: float,
-            build: Callable[[np.ndarray, float], PlanarGuard | None]) -> PlanarGuard | None:
-        key = (np.asarray(posture, float).tobytes(), version, padding)
-        if key != self._key:
-            self._key, self._guard = key, build(posture, padding)
-        return self._guard
+    def get(self, posture: np.ndarray, version: int, padding: bytes,
+            build: Callable[[np.ndarray], PlanarGuard | None]) -> PlanarGuard | None:
+        """The guard of ``posture`` at geometry ``version`` and padding (the padding
+        matrix's bytes), built if it is not kept."""
+        key = (posture.tobytes(), version, padding)
+        if key == self._last:
+            return self._guards[key]
+        if key in self._guards:
+            self._guards[key] = self._guards.pop(key)  # the most recent last
+        else:
+            self._guards = {k: g for k, g in self._guards.items()
+                            if k[1:] == key[1:]}  # other geometry or padding: stale
+            while len(self._guards) >= self.size:
+                self._guards.pop(next(iter(self._guards)))
+            self._guards[key] = build(posture)
+        self._last = key
+        return self._guards[key]
 
 
 def guarded_validity(posture: np.ndarray, indices: np.ndarray, base_q: np.ndarray,
@@ -372,11 +399,12 @@ def guarded_validity(posture: np.ndarray, indices: np.ndarray, base_q: np.ndarra
         if g is None or g.self_free is None:  # nothing known yet: the plain batch
             return bool(np.all(batch(X)))
         clear, hit = g.verdicts(X[:, xy], X[:, yaw])
-        if hit.any() or (clear.any() and not g.self_free):
+        n_clear = int(np.count_nonzero(clear))
+        if hit.any() or (n_clear and not g.self_free):
             skipped(len(X))
             return False
-        skipped(int(np.count_nonzero(clear)))
-        if clear.all():
+        skipped(n_clear)
+        if n_clear == len(X):
             return True
         return bool(np.all(ask_rows(X[~clear], True)))
 

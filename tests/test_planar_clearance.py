@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 from pact_drake.planners.collision import PersonShapes, PlanningWorld
 from pact_drake.planners.config import PlanningConfig
-from pact_drake.planners.planar_clearance import PlanarGuard, RoundedRects, shadow
-from pact_drake.planners.planar_tiles import TiledTests
+from pact_drake.planners.planar_clearance import GuardCache, PlanarGuard, RoundedRects, shadow
+from pact_drake.planners.planar_tiles import Packed, TiledTests, _Kept
 from pydrake.geometry import Box, Capsule, Cylinder, Sphere
 from pydrake.math import RigidTransform, RollPitchYaw
 
@@ -143,8 +143,7 @@ def test_a_guard_that_missed_a_move_disagrees_with_the_checker(world):
 
 
 def _guard_in(world: PlanningWorld, posture: np.ndarray) -> PlanarGuard:
-    padding = float(np.max(world.checker.GetPaddingMatrix()))
-    return world._build_guard(posture, padding)
+    return world._build_guard(posture)
 
 
 def _floor_poses(world: PlanningWorld, n: int, seed: int) -> np.ndarray:
@@ -172,9 +171,8 @@ def test_tiled_verdicts_are_those_of_measuring_every_shape(world, posture_name):
     assert np.array_equal(tiled, exact)
     clear, hit = exact.T
     assert clear.sum() > 500 and hit.sum() > 100 and (~clear & ~hit).sum() >= 20  # all three
-    tiles = guard.tiles
-    assert 0 < len(tiles.subsets) and np.mean([len(r) for r in tiles.subsets.values()
-                                               ]) < len(tiles.rows) / 5  # rows left out
+    sizes = guard.tiles.tile_sizes()
+    assert 0 < len(sizes) and np.mean(sizes) < len(guard.tiles.rows) / 5  # rows left out
 
 
 def test_tiles_that_forget_their_size_disagree(world):
@@ -187,3 +185,67 @@ def test_tiles_that_forget_their_size_disagree(world):
     tiled = np.column_stack(guard.verdicts(X[:, :2], X[:, 2]))
     exact = np.column_stack(guard.measure_all(X[:, :2], X[:, 2]))
     assert np.any(tiled != exact)
+
+
+def test_guard_cache_keeps_recent_postures_while_geometry_and_padding_stay():
+    built = []
+
+    def build(posture: np.ndarray) -> object:
+        built.append(posture.copy())
+        return object()
+
+    cache = GuardCache(size=2)
+    a, b, c = np.zeros(3), np.ones(3), np.full(3, 2.0)
+
+    def get(p: np.ndarray, version: int = 0, padding: bytes = b"p") -> object:
+        return cache.get(p, version, padding, build)
+
+    ga, gb = get(a), get(b)
+    assert get(a) is ga and get(b) is gb and len(built) == 2  # both kept
+    get(c)  # a is now the least recent: it goes
+    assert get(b) is gb and len(built) == 3
+    assert get(a) is not ga and len(built) == 4
+    assert get(c, version=1) is not None and len(built) == 5  # a shape changed
+    assert get(c, version=1, padding=b"q") is not None and len(built) == 6  # padding changed
+    assert get(b, version=1, padding=b"q") is not gb  # the old guards went with them
+
+
+def test_a_padding_change_rebuilds_the_guard(world):
+    """After the checker's padding grows, base queries get the checker's answers under
+    the new padding. Positive control: the guard built before the change calls poses
+    clear that now collide."""
+    posture = M.stow
+    X = _floor_poses(world, 3000, seed=11)
+    valid = world.validity(posture, np.asarray(M.base))
+    valid.batch(X[:1])
+    stale = world._build_guard(posture)
+    saved = np.array(world.checker.GetPaddingMatrix(), copy=True)
+    grown = saved + 0.08
+    np.fill_diagonal(grown, saved.diagonal())
+    world.checker.SetPaddingMatrix(grown)
+    try:
+        answers = valid.batch(X)
+        truth = _checker_answers(world, posture, X)
+        stale_clear, _ = stale.verdicts(X[:, :2], X[:, 2])
+    finally:
+        world.checker.SetPaddingMatrix(saved)
+    assert np.array_equal(answers, truth)
+    assert np.any(stale_clear & ~truth)
+
+
+def test_kept_rows_survive_their_arrays_growing():
+    """Tiles' rows kept one after another: gathered back the same after the arrays grew."""
+    rng = np.random.default_rng(3)
+    kept, packs = _Kept(), []
+    for k in (3000, 2500, 7, 5000):
+        packs.append(Packed(rng.normal(size=(4, k)) + 1j * rng.normal(size=(4, k)),
+                            rng.uniform(size=k), rng.uniform(size=k),
+                            rng.integers(1, 5, k).astype(np.int8)))
+        assert kept.add(packs[-1]) == len(packs)
+    rows, sizes, starts = kept.gather(np.array([4, 1, 3, 4]))
+    assert sizes.tolist() == [5000, 3000, 7, 5000] and starts.tolist() == [0, 5000, 8000, 8007]
+    for p, s in zip([packs[3], packs[0], packs[2], packs[3]], starts, strict=True):
+        n = len(p)
+        assert np.array_equal(rows.z[:, s:s + n], p.z)
+        assert np.array_equal(rows.bits[s:s + n], p.bits)
+        assert np.array_equal(rows.limit2[s:s + n], p.limit2)

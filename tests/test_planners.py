@@ -11,7 +11,13 @@ from pact_drake.planners.config import PlanningConfig
 from pact_drake.planners.diff_drive import body_velocity, is_turn_drive_turn
 from pact_drake.planners.grasp import FINGERTIP_REACH_M, SLIDE_STEP_M, GraspFailure, GraspPlanner
 from pact_drake.planners.grasp_geometry import depth_inside, footprint_radius, free_sides
-from pact_drake.planners.ompl_util import PlanningTimeout, plan_path, planner_class, shortcut
+from pact_drake.planners.ompl_util import (
+    PlanningTimeout,
+    all_valid,
+    plan_path,
+    planner_class,
+    shortcut,
+)
 from pact_drake.planners.pick_place import GoalFailure, plan_goal, plan_stow, stow_here
 from pact_drake.planners.retime import limit_ratios, sample_trajectory
 from pydrake.math import RigidTransform
@@ -205,6 +211,28 @@ def test_torso_rises_during_the_drive(world):
         assert world.is_free(q)
     assert is_turn_drive_turn(plan.path[:, :3])
     np.testing.assert_allclose(plan.path[-1], traj.value(traj.end_time()).ravel(), atol=1e-12)
+
+
+def test_torso_samples_at_the_target_are_answered_as_the_checker_would(world):
+    """A drive that raises the torso: the samples at the target height go through the
+    base's guard in that posture, the rest to the checker; either way the answer is
+    the checker's on every sample. Positive controls: a collision among either part."""
+    q0 = stowed(world.catalog.robot_start)
+    goal = np.array([7.1, 1.07, -math.pi / 2])
+    planner = BasePlanner(world, CFG, seed=0)
+    plan = planner.plan(q0, goal, "to counter, torso up", torso_to=0.3)
+    samples = sample_trajectory(plan.timed.trajectory, CFG.check_step_s)
+    target = float(samples[-1, 3])
+    settled = samples[:, 3] == target
+    assert 0 < settled.sum() < len(samples) - 5  # both parts are there
+    every = world.validity(q0, np.append(M.base, M.torso[0]))
+    assert planner._torso_samples_free(q0, samples, target) and all_valid(samples, every)
+    counter = world.catalog.receptacle("kitchen_counter")
+    for part in (settled, ~settled):
+        hitting = samples.copy()
+        hitting[np.flatnonzero(part)[len(np.flatnonzero(part)) // 2], :2] = counter.center[:2]
+        assert not all_valid(hitting, every)
+        assert not planner._torso_samples_free(q0, hitting, target)
 
 
 def test_arm_plan_within_joint_limits(world):
