@@ -194,9 +194,6 @@ class PlanarGuard:
             if prisms and inner > 0.0:
                 self.cores.append((np.asarray(centre, float), inner, RoundedRects.of(prisms)))
         self.hit_below = hit_padding - SAFETY_M
-        # Each robot part bounded by a disc about its shadow's centre (in the base
-        # frame), paired with the scene shadows whose heights come within the padding
-        # of its own: one rounded rectangle per pair, grown by the part's radius.
         self.pairs, self.pair_centres = _part_pairs(robot, others, padding)
         self.part_needed = padding + SAFETY_M
         self.tiles = TiledTests(self._rows(), self._extent(), len(self.pair_centres) > 0)
@@ -330,25 +327,23 @@ class GuardCache:
 
     def __init__(self, size: int = 3) -> None:
         self.size = size
-        self._guards: dict[tuple, PlanarGuard | None] = {}
-        self._last: tuple | None = None
+        self._guards: dict[tuple, PlanarGuard | None] = {}  # the most recent last
 
     def get(self, posture: np.ndarray, version: int, padding: bytes,
             build: Callable[[np.ndarray], PlanarGuard | None]) -> PlanarGuard | None:
         """The guard of ``posture`` at geometry ``version`` and padding (the padding
         matrix's bytes), built if it is not kept."""
         key = (posture.tobytes(), version, padding)
-        if key == self._last:
+        if self._guards and key == next(reversed(self._guards)):
             return self._guards[key]
         if key in self._guards:
-            self._guards[key] = self._guards.pop(key)  # the most recent last
+            self._guards[key] = self._guards.pop(key)
         else:
             self._guards = {k: g for k, g in self._guards.items()
                             if k[1:] == key[1:]}  # other geometry or padding: stale
             while len(self._guards) >= self.size:
                 self._guards.pop(next(iter(self._guards)))
             self._guards[key] = build(posture)
-        self._last = key
         return self._guards[key]
 
 

@@ -69,12 +69,13 @@ class Packed:
     """Rows ready to measure, in complex numbers (x + iy): ``z`` (4, K) the centres, the
     rotations into each rectangle's frame (cos - i sin of its yaw), the half sizes and
     the offsets; ``limit2`` (K,) the square of each row's threshold plus radius plus
-    subtrahend (each positive); ``bound`` (K,) that sum plus the offset's length;
+    subtrahend (each positive); ``bound`` (K,) that sum plus the offset's length (None
+    for rows gathered only to be measured);
     ``bits`` (K,) 1, 2 or 4: the test a row is part of."""
 
     __slots__ = ("z", "limit2", "bound", "bits")
 
-    def __init__(self, z: np.ndarray, limit2: np.ndarray, bound: np.ndarray,
+    def __init__(self, z: np.ndarray, limit2: np.ndarray, bound: np.ndarray | None,
                  bits: np.ndarray) -> None:
         self.z, self.limit2, self.bound, self.bits = z, limit2, bound, bits
 
@@ -144,7 +145,6 @@ class _Kept:
     def __init__(self) -> None:
         self.z = np.empty((4, 4096), complex)
         self.limit2 = np.empty(4096)
-        self.bound = np.empty(4096)
         self.bits = np.empty(4096, np.int8)
         self.start = np.zeros(1024, np.int64)
         self.size = np.zeros(1024, np.int64)
@@ -159,14 +159,12 @@ class _Kept:
             self.z = np.concatenate([self.z, np.empty((4, grown - len(self.bits)), complex)],
                                     axis=1)
             self.limit2 = np.resize(self.limit2, grown)
-            self.bound = np.resize(self.bound, grown)
             self.bits = np.resize(self.bits, grown)
         if self.count == len(self.start):
             self.start = np.resize(self.start, 2 * self.count)
             self.size = np.resize(self.size, 2 * self.count)
         self.z[:, self.rows:end] = packed.z
         self.limit2[self.rows:end] = packed.limit2
-        self.bound[self.rows:end] = packed.bound
         self.bits[self.rows:end] = packed.bits
         self.start[self.count], self.size[self.count] = self.rows, k
         self.rows = end
@@ -180,8 +178,13 @@ class _Kept:
         ends = np.cumsum(sizes)
         starts = ends - sizes
         at = np.arange(int(ends[-1])) + np.repeat(self.start[numbers] - starts, sizes)
-        rows = Packed(np.take(self.z, at, axis=1), self.limit2[at], self.bound[at], self.bits[at])
+        rows = Packed(np.take(self.z, at, axis=1), self.limit2[at], None, self.bits[at])
         return rows, sizes, starts
+
+    def tile(self, number: int) -> Packed:
+        """The rows of tile ``number`` (views into the arrays)."""
+        start, end = self.start[number], self.start[number] + self.size[number]
+        return Packed(self.z[:, start:end], self.limit2[start:end], None, self.bits[start:end])
 
 
 class TiledTests:
@@ -203,12 +206,11 @@ class TiledTests:
         self._strides = np.array([self.n[1], 1], np.int64)
         self._n_unsigned = self.n.astype(np.uint64)
         # Per tile: -1 not looked at yet, 0 no row of the first test (every pose there
-        # is clear), else the number of its rows in ``kept`` (and ``packs``).
+        # is clear), else the number of its rows in ``kept``.
         self.number = np.full(self.outside + 1, -1, np.int64)
         self.kept = _Kept()
-        self.packs: list[Packed | None] = [None]
         self.every = Packed.of(rows)
-        self._keep(self.outside, self.every)
+        self.number[self.outside] = self.kept.add(self.every)
         self.half_diagonal = self.tile * math.sqrt(0.5)
         # Blocks of BLOCK x BLOCK tiles: the rows that may be bad in one (found among its
         # region's), and per tile of it which of those may be bad there and whether one
@@ -218,11 +220,7 @@ class TiledTests:
 
     def tile_sizes(self) -> list[int]:
         """The number of rows each tile looked at keeps (tiles without any left out)."""
-        return [len(p) for p in self.packs[2:]]
-
-    def _keep(self, t: int, packed: Packed) -> None:
-        self.number[t] = self.kept.add(packed)
-        self.packs.append(packed)
+        return self.kept.size[2:self.kept.count].tolist()
 
     def _block(self, bx: int, by: int) -> tuple[Packed, np.ndarray, np.ndarray] | None:
         key = (bx, by)
@@ -262,7 +260,7 @@ class TiledTests:
         if block is None or not block[2][k]:
             self.number[t] = 0
         else:
-            self._keep(t, block[0].take(block[1][k]))
+            self.number[t] = self.kept.add(block[0].take(block[1][k]))
 
     def verdicts(self, xy: np.ndarray, yaw: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """PlanarGuard.verdicts: (clear, hit) per pose. Each pose is measured against
@@ -289,7 +287,7 @@ class TiledTests:
         first = int(numbers[0])
         if len(numbers) == 1 or (numbers == first).all():  # one tile: against its rows
             bits = np.bitwise_or.reduce(
-                self.packs[first].flags(point[:, None], turned[:, None]), axis=1)
+                self.kept.tile(first).flags(point[:, None], turned[:, None]), axis=1)
         else:
             rows, sizes, starts = self.kept.gather(numbers)
             bits = np.bitwise_or.reduceat(
