@@ -204,38 +204,18 @@ def _complete(run: Path) -> bool:
     return False
 
 
-def _runs_open_in(pids: list[int], out: Path) -> set[str]:
-    """The runs of ``RUN_NAMES`` under ``out`` that one of ``pids`` has a file open in."""
-    prefixes = {name: f"{out / name}/" for name in RUN_NAMES}
-    found = set()
-    for pid in pids:
-        for fd in Path(f"/proc/{pid}/fd").glob("*"):
-            with contextlib.suppress(OSError):
-                target = os.readlink(fd)
-                found |= {n for n, p in prefixes.items() if target.startswith(p)}
-    return found
-
-
 def _sweep_losing_node_1(cluster, out: Path) -> str | None:
-    """Run the sweep and kill node 1 once the episode it runs (the run one of its
-    processes has a file open in) is past its first checkpoint and not finished; the
-    driver's output, or None where that episode finished first."""
+    """Run the sweep and kill node 1 once both episodes are past their first checkpoint and
+    neither has finished; the driver's output, or None where an episode finished first."""
     driver = _benchmark(out, "--ray-address", cluster.address, env=cluster.env)
-    node = cluster.nodes[1][0]
     try:
         deadline = time.monotonic() + 600
-        while True:
-            if driver.poll() is not None:  # the sweep ended before node 1 was mid-episode
-                assert driver.returncode == 0, driver.communicate()[0][-4000:]
-                return None
-            assert time.monotonic() < deadline, "node 1 never ran an episode"
-            on_node = _runs_open_in([node.pid, *_descendants(node.pid)], out)
-            if any((out / n / "checkpoint").exists() and not _complete(out / n)
-                   for n in on_node):
-                break
-            if any(_complete(out / n) for n in on_node):
-                return None  # node 1's episode finished between two looks
+        while not all((out / n / "checkpoint").exists() for n in RUN_NAMES):
+            assert driver.poll() is None, driver.communicate()[0][-4000:]
+            assert time.monotonic() < deadline, "the episodes never started"
             time.sleep(0.1)
+        if any(_complete(out / n) for n in RUN_NAMES):
+            return None  # on a loaded machine one episode can finish before the other starts
         killed = cluster.kill_node(1)
         assert len(killed) >= 3, killed  # ray start, its raylet and at least one worker
         return _finish(driver)
@@ -252,8 +232,8 @@ def test_a_lost_node_is_retried_and_the_sweep_finishes(cluster, spawn_sweep, tmp
         if text is not None:
             break
     else:
-        pytest.fail("in 3 sweeps node 1's episode always finished before it could be killed "
-                    "past its first checkpoint: the node was never lost mid-episode")
+        pytest.fail("in 3 sweeps an episode always finished before the other passed its first "
+                    "checkpoint: the node was never lost mid-episode")
     index = json.loads((out / "sweep.json").read_text())
     assert [e["error"] for e in index] == [None, None], text[-4000:]
     assert len({e["node"] for e in index}) == 1  # the lost episode finished on the head
