@@ -18,7 +18,9 @@ checker-added shape costs 17 ms to add):
 A check therefore moves only the Fetch's own ~15 geometries and the held one;
 nothing parked is posed, and anchored geometry far away costs nothing in the
 broadphase. A ``SceneGraphCollisionChecker`` checks the Fetch against the
-rest with ``padding_m``.
+rest with ``padding_m``; its answers come faster from penetration-first checks
+(planners.penetration_first) where most configurations collide, and from padded twins
+(planners.padded_twins) elsewhere.
 
 Configurations handed to ``is_free`` are the Fetch's own positions (the
 order of ``models/fetch/fetch.yaml``), which are the planning plant's
@@ -35,7 +37,9 @@ from dataclasses import dataclass
 import numpy as np
 from pact_drake.models import model_path
 from pact_drake.planners.config import PlanningConfig
+from pact_drake.planners.padded_twins import RATE_LIMIT, PaddedTwins
 from pact_drake.planners.penetration_first import PenetrationFirst
+from pact_drake.planners.person_shapes import PersonShapes, grown
 from pact_drake.planners.planar_clearance import (
     GuardCache,
     PlanarGuard,
@@ -44,22 +48,12 @@ from pact_drake.planners.planar_clearance import (
     guarded_validity,
 )
 from pydrake.common import Parallelism
-from pydrake.geometry import (
-    Box,
-    Capsule,
-    CollisionFilterDeclaration,
-    Cylinder,
-    Ellipsoid,
-    GeometrySet,
-    Shape,
-    Sphere,
-)
+from pydrake.geometry import CollisionFilterDeclaration, Ellipsoid, GeometrySet, Shape, Sphere
 from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.multibody.parsing import Parser
-from pydrake.multibody.plant import AddMultibodyPlantSceneGraph, CoulombFriction, MultibodyPlant
+from pydrake.multibody.plant import CoulombFriction, MultibodyPlant
 from pydrake.multibody.tree import ModelInstanceIndex
 from pydrake.planning import RobotDiagramBuilder, SceneGraphCollisionChecker
-from pydrake.systems.framework import DiagramBuilder
 
 from pact_drake.catalog import resting_pose
 from pact_drake.fetch import BASE_JOINTS
@@ -67,7 +61,6 @@ from pact_drake.scene_builder import add_scene, object_shape
 from pact_drake.world import ObjectKind, SceneCatalog
 
 FETCH_INSTANCE = "fetch"
-HUMAN_INSTANCE = "humanoid"
 GRIPPER_BODY = "gripper_link"
 GRASP_FRAME = "grasp_frame"
 _FAR_AWAY = RigidTransform([1000.0, 1000.0, -1000.0])
@@ -87,62 +80,6 @@ class Held:
     object_id: str
     kind: ObjectKind
     X_GO: RigidTransform
-
-
-def grown(shape: Shape, margin: float) -> Shape:
-    """``shape`` grown by ``margin`` on every side (a box keeps its corners)."""
-    if margin <= 0.0:
-        return shape
-    if isinstance(shape, Box):
-        return Box(shape.width() + 2 * margin, shape.depth() + 2 * margin,
-                   shape.height() + 2 * margin)
-    if isinstance(shape, Sphere):
-        return Sphere(shape.radius() + margin)
-    if isinstance(shape, Capsule):
-        return Capsule(shape.radius() + margin, shape.length())
-    if isinstance(shape, Cylinder):
-        return Cylinder(shape.radius() + margin, shape.length() + 2 * margin)
-    if isinstance(shape, Ellipsoid):
-        return Ellipsoid(shape.a() + margin, shape.b() + margin, shape.c() + margin)
-    raise TypeError(f"cannot grow a {type(shape).__name__} collision shape")
-
-
-class PersonShapes:
-    """The humanoid's collision shapes and their world poses at a configuration.
-
-    A small plant of its own (humanoid.urdf) does the kinematics; the
-    configuration is the station's ``person_positions()`` vector.
-    """
-
-    def __init__(self) -> None:
-        builder = DiagramBuilder()
-        plant, scene_graph = AddMultibodyPlantSceneGraph(builder, 0.0)
-        Parser(plant).AddModels(str(model_path("human", "humanoid.urdf")))
-        plant.Finalize()
-        self._diagram = builder.Build()
-        self._plant = plant
-        self._context = plant.GetMyMutableContextFromRoot(self._diagram.CreateDefaultContext())
-        inspector = scene_graph.model_inspector()
-        self._human = plant.GetModelInstanceByName(HUMAN_INSTANCE)
-        self.shapes: list[tuple[str, object, RigidTransform, Shape]] = []
-        for index in plant.GetBodyIndices(self._human):
-            body = plant.get_body(index)
-            for gid in plant.GetCollisionGeometriesForBody(body):
-                self.shapes.append(
-                    (body.name(), body, inspector.GetPoseInFrame(gid), inspector.GetShape(gid))
-                )
-
-    def default_positions(self) -> np.ndarray:
-        """The humanoid's default q (standing at the origin, pelvis at z = 0)."""
-        return self._plant.GetPositions(self._context, self._human).copy()
-
-    def poses(self, q_person: np.ndarray) -> list[tuple[str, RigidTransform, Shape]]:
-        """(link name, X_WG, shape) of every collision shape at ``q_person``."""
-        self._plant.SetPositions(self._context, self._human, np.asarray(q_person, float))
-        return [
-            (name, self._plant.EvalBodyPoseInWorld(self._context, body).multiply(X_BG), shape)
-            for name, body, X_BG, shape in self.shapes
-        ]
 
 
 def _parked(k: int) -> RigidTransform:
@@ -242,6 +179,7 @@ class PlanningWorld:
         self._parallelism = Parallelism(max(1, int(config.collision_threads)))
         self._model_context = self.checker.MakeStandaloneModelContext()
         self._penetration_first = self._make_penetration_first(gripper)
+        self._twins = self._make_twins()
         self._plant_context = self._model_context.plant_context()
         self.q_full = self.plant.GetPositions(self._plant_context).copy()
         self.fetch_slice = np.array([j.position_start() for j in self._fetch_joints], dtype=int)
@@ -277,10 +215,31 @@ class PlanningWorld:
         self.checker.PerformOperationAgainstAllModelContexts(declare)
         return fast
 
+    def _make_twins(self) -> PaddedTwins | None:
+        """The padded twins (``config.padded_twins``); None when off, on several collision
+        threads (the checker's batches use them) or where a shape has no twin."""
+        if not self.config.padded_twins or self._parallelism.num_threads() > 1:
+            return None
+        try:
+            return PaddedTwins(self.plant, self.diagram.scene_graph().model_inspector(),
+                               self.checker, model_path("fetch", "fetch.urdf"),
+                               self._held_geometry, self._held_filtered,
+                               float(np.max(self.checker.GetPaddingMatrix())))
+        except (TypeError, ValueError):
+            return None
+
     # ---------------------------------------------------------------- shapes
 
     def _change(self, geometry_id, shape: Shape, X_FG: RigidTransform) -> None:
-        """Give a registered geometry a shape and pose (in its frame) in every context."""
+        """Give a registered geometry a shape and pose (in its frame) in every context.
+
+        An anchored sphere goes in as the equal-axis ellipsoid: Drake (1.51) measures
+        signed distances to a sphere anchored by ``ChangeShape`` at its pose from before
+        the change (a fruit at its catalog spot, the person's head sphere parked), while
+        ``HasCollisions`` sees it where it is (tests/test_planning_world.py).
+        """
+        if isinstance(shape, Sphere) and geometry_id != self._held_geometry:
+            shape = Ellipsoid(shape.radius(), shape.radius(), shape.radius())
         source = self._source_id
 
         def change(model, context) -> None:
@@ -289,6 +248,8 @@ class PlanningWorld:
 
         self.checker.PerformOperationAgainstAllModelContexts(change)
         self._geometry_version += 1
+        if self._twins is not None:
+            self._twins.mirror(geometry_id, shape, X_FG)
 
     def _held_filter(self) -> CollisionFilterDeclaration:
         return CollisionFilterDeclaration().ExcludeBetween(
@@ -460,7 +421,9 @@ class PlanningWorld:
         started = time.perf_counter()
         q = self.full_q(q_fetch)
         fast = self._penetration_first
-        if fast is not None and fast.worth_it():
+        if self._twins_first():
+            ok = self._twins.surely_free(q) or self._exact(q)
+        elif fast is not None and fast.worth_it():
             ok = fast.is_free(q)
         else:
             ok = bool(self.checker.CheckConfigCollisionFree(q))
@@ -468,6 +431,20 @@ class PlanningWorld:
             fast.record_one(ok)
         self._count(1, time.perf_counter() - started)
         return ok
+
+    def _twins_first(self) -> bool:
+        """Padded twins answer first (planners.padded_twins): sound now, and recent
+        configurations not mostly colliding."""
+        fast = self._penetration_first
+        rate = fast.colliding_rate if fast is not None else 0.0
+        return self._twins is not None and rate <= RATE_LIMIT and self._twins.usable()
+
+    def _exact(self, q: np.ndarray) -> bool:
+        """The checker's verdict on a full q, penetration first where that is sound."""
+        fast = self._penetration_first
+        if fast is not None and fast.usable():
+            return fast.is_free(q)
+        return bool(self.checker.CheckConfigCollisionFree(q))
 
     def _count(self, n: int, seconds: float) -> None:
         self.num_checks += n
@@ -491,7 +468,9 @@ class PlanningWorld:
         full = np.tile(self.q_full, (len(Q_fetch), 1))
         full[:, self.fetch_slice] = Q_fetch
         fast = self._penetration_first
-        if fast is not None and fast.worth_it():
+        if self._twins_first():
+            ok = self._twins.are_free(full, self._exact, first_collision_ends)
+        elif fast is not None and fast.worth_it():
             ok = fast.are_free(full, first_collision_ends)
         else:
             ok = np.asarray(self.checker.CheckConfigsCollisionFree(

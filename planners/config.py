@@ -29,6 +29,10 @@ class PlanningConfig:
             upright robot prism touching an upright scene prism
             (planners.planar_clearance); the answers, and so the plans, are the same
             either way.
+        padded_twins: answer "surely free" from one boolean query in a copy of the
+            planning world whose robot shapes have twins grown by the padding
+            (planners.padded_twins), measuring distances only where a twin touches; the
+            answers, and so the plans, are the same either way.
         person_clearance_m: the least distance kept between the robot (and what it
             holds) and the person's body in every plan.
         edge_step_rad: joint-space resolution of edge collision checks.
@@ -70,6 +74,7 @@ class PlanningConfig:
     collision_threads: int = 1
     collision_precheck: bool = True
     planar_guard: bool = True
+    padded_twins: bool = True
     edge_step_rad: float = 0.05
     base_edge_step_m: float = 0.05
     base_corner_cuts_m: tuple[float, ...] = (0.4, 0.15)

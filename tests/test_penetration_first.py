@@ -3,11 +3,12 @@ in full scenes, and the path PlanningWorld.are_free takes."""
 
 import numpy as np
 import pytest
-from pact_drake.planners.collision import PersonShapes, PlanningWorld
+from pact_drake.planners.collision import PlanningWorld
 from pact_drake.planners.config import PlanningConfig
 from pact_drake.planners.finger_padding import fine_fingers
 from pact_drake.planners.ompl_util import path_valid, plan_path
 from pact_drake.planners.penetration_first import RATE_THRESHOLD, PenetrationFirst
+from pact_drake.planners.person_shapes import PersonShapes
 from pydrake.math import RigidTransform
 
 from pact_drake.catalog import load_object_kinds, load_scene
@@ -157,22 +158,29 @@ def test_a_checker_filtering_the_robot_against_the_scene_is_not_supported(world)
 
 
 def test_an_all_or_nothing_check_stops_at_the_first_collision(world):
-    """``validity(...).all_free`` is ``np.all`` of the batch's verdicts on either path;
-    on the penetration-first path it checks no row after the first colliding one."""
+    """``validity(...).all_free`` is ``np.all`` of the batch's verdicts on every path; on
+    the penetration-first and the padded-twins paths it checks no row after the first
+    colliding one."""
     fast = world._penetration_first
+    twins = world._twins
     Q = _configurations(world, 480, seed=7)[:, world.fetch_slice]
     valid = world.validity(world.full_q(M.ready)[world.fetch_slice], np.arange(Q.shape[1]))
     truth = _checker(world, np.array([world.full_q(q) for q in Q]))
-    for rate in (0.0, 1.0):  # the checker's batches, then penetration first
-        for k in range(0, len(Q), 8):
-            fast.colliding_rate = rate
-            before = world.num_checks
-            assert valid.all_free(Q[k:k + 8]) == bool(truth[k:k + 8].all())
-            checked = world.num_checks - before
-            if rate == 1.0 and not truth[k:k + 8].all():
-                assert checked == int(np.argmin(truth[k:k + 8])) + 1
-            else:
-                assert checked == 8
+    paths = (("checker", 0.0, None), ("penetration first", 1.0, twins), ("twins", 0.0, twins))
+    try:
+        for path, rate, kept in paths:
+            world._twins = kept
+            for k in range(0, len(Q), 8):
+                fast.colliding_rate = rate
+                before = world.num_checks
+                assert valid.all_free(Q[k:k + 8]) == bool(truth[k:k + 8].all())
+                checked = world.num_checks - before
+                if path != "checker" and not truth[k:k + 8].all():
+                    assert checked == int(np.argmin(truth[k:k + 8])) + 1, path
+                else:
+                    assert checked == 8, path
+    finally:
+        world._twins = twins
     # Positive control: the batches above held collisions before their last row.
     assert any(not truth[k:k + 7].all() for k in range(0, len(Q), 8))
 

@@ -5,8 +5,9 @@ import math
 
 import numpy as np
 import pytest
-from pact_drake.planners.collision import PersonShapes, PlanningWorld
+from pact_drake.planners.collision import PlanningWorld
 from pact_drake.planners.config import PlanningConfig
+from pact_drake.planners.person_shapes import PersonShapes
 from pact_drake.planners.planar_clearance import GuardCache, PlanarGuard, RoundedRects, shadow
 from pact_drake.planners.planar_tiles import Packed, TiledTests, _Kept
 from pydrake.geometry import Box, Capsule, Cylinder, Sphere

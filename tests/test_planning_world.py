@@ -6,9 +6,10 @@ import time
 
 import numpy as np
 import pytest
-from pact_drake.planners.collision import PersonShapes, PlanningWorld, grown
+from pact_drake.planners.collision import PlanningWorld
 from pact_drake.planners.config import PlanningConfig
 from pact_drake.planners.ompl_util import PlanningTimeout, plan_path
+from pact_drake.planners.person_shapes import PersonShapes, grown
 from pydrake.math import RigidTransform
 
 from pact_drake.catalog import load_object_kinds, load_scene
@@ -163,3 +164,44 @@ def test_a_person_against_the_robot_is_left_out_where_they_touch(world):
     assert world.is_free(q), "the robot must be able to move away"
     world.set_person_positions(_person_at(x0 + 3.5, y0 + 3.0))
     assert world.person_left_out == []
+
+
+def test_a_moved_sphere_is_measured_where_it_is():
+    """A fruit moved into the hand collides, and is named, where it now is; the person's
+    head sphere counts at the person's head. Positive control: the raw anchored sphere
+    (Drake measures distances to it at its pose from before ``ChangeShape``) reads free."""
+    world = PlanningWorld(load_scene("apartment"), load_object_kinds(), CFG)
+    fruit = next(o.id for o in world.catalog.objects if world.kinds[o.kind].shape == "sphere")
+    counter = world.catalog.receptacle("kitchen_counter").center
+    q = M.with_base(M.ready, (counter[0], counter[1] + 1.2, -np.pi / 2))
+    assert world.is_free(q)
+    X_WG = world.X_WG(q)
+    world.set_object_pose(fruit, X_WG)
+    assert not world.is_free(q)
+    assert any(fruit in pair for pair in world.colliding_pairs(q))
+    # The raw sphere, moved the same way: the checker no longer sees it.
+    gid, shape = world._object_geometry[fruit]
+    source = world.plant.get_source_id()
+
+    def raw(model, context) -> None:
+        model.scene_graph().ChangeShape(context.scene_graph_context(), source, gid, shape, X_WG)
+
+    world.checker.PerformOperationAgainstAllModelContexts(raw)
+    assert world.checker.CheckConfigCollisionFree(world.full_q(q))
+    # The person's head sphere is measured at the person's head: its distance to the
+    # floor (top face at z = 0) is its centre's height less its (grown) radius.
+    x0, y0 = world.catalog.robot_start[:2]
+    world.set_person_positions(_person_at(x0 + 2.0, y0))
+    inspector = world.diagram.scene_graph().model_inspector()
+    floor = next(g for g in inspector.GetAllGeometryIds() if inspector.GetName(g) == "floor")
+    head = [(g, s) for g, s in world._person_geometry
+            if "/head/" in inspector.GetName(g) and type(s).__name__ == "Sphere"]
+    assert len(head) == 1
+    gid, shape = head[0]
+    poses = {inspector.GetName(g): X for (g, _), (_, X, _) in zip(
+        world._person_geometry, PersonShapes().poses(_person_at(x0 + 2.0, y0)), strict=True)}
+    z = poses[inspector.GetName(gid)].translation()[2]
+    query = world._model_context.GetQueryObject()
+    radius = shape.radius() + world.person_margin_m
+    assert query.ComputeSignedDistancePairClosestPoints(gid, floor).distance == pytest.approx(
+        z - radius, abs=1e-5)
