@@ -457,9 +457,10 @@ class PlanningWorld:
 
         In one call into the checker, on ``config.collision_threads`` threads (default
         1: with two episode workers on two cores, or any other load, OpenMP threads that
-        wait for a busy core cost five times more than they save); or, while most recent
-        configurations collided, penetration first (planners.penetration_first), which
-        with ``first_collision_ends`` stops at a collision: the rows after it read colliding.
+        wait for a busy core cost five times more than they save); or row by row, padded
+        twins first (planners.padded_twins) unless most recent configurations collided,
+        penetration first (planners.penetration_first) where they did. Those two stop at
+        a collision with ``first_collision_ends``: the rows after it read colliding.
         """
         Q_fetch = np.atleast_2d(np.asarray(Q_fetch, float))
         if len(Q_fetch) == 0:

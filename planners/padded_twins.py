@@ -27,6 +27,7 @@ from __future__ import annotations
 from collections.abc import Callable
 
 import numpy as np
+from pact_drake.planners.person_shapes import grown
 from pydrake.geometry import (
     Box,
     Capsule,
@@ -52,18 +53,12 @@ RATE_LIMIT = 0.6
 
 
 def padded(shape: Shape, margin: float) -> Shape:
-    """A shape containing every point within ``margin`` of ``shape`` (TypeError if the
-    shape has no such simple superset here)."""
-    if isinstance(shape, Box):
-        return Box(shape.width() + 2 * margin, shape.depth() + 2 * margin,
-                   shape.height() + 2 * margin)
-    if isinstance(shape, Sphere):
-        return Sphere(shape.radius() + margin)
-    if isinstance(shape, Capsule):
-        return Capsule(shape.radius() + margin, shape.length())
-    if isinstance(shape, Cylinder):
-        return Cylinder(shape.radius() + margin, shape.length() + 2 * margin)
-    raise TypeError(f"no padded twin for a {type(shape).__name__} collision shape")
+    """A shape containing every point within ``margin`` of ``shape``: ``grown`` (a box
+    keeps square corners, a cylinder grows both ends); TypeError for a kind whose grown
+    form is no such superset here (an ellipsoid's is not)."""
+    if not isinstance(shape, Box | Sphere | Capsule | Cylinder):
+        raise TypeError(f"no padded twin for a {type(shape).__name__} collision shape")
+    return grown(shape, margin)
 
 
 def _local(name: str) -> str:

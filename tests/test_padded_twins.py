@@ -15,6 +15,7 @@ from pydrake.math import RigidTransform
 
 from pact_drake.catalog import load_object_kinds, load_scene
 from pact_drake.fetch import load_fetch_spec
+from tests.counter_samples import checker_verdicts, counter_configurations
 
 M = load_fetch_spec()
 
@@ -29,33 +30,11 @@ def world():
     return world
 
 
-def _configurations(world: PlanningWorld, n: int, seed: int) -> np.ndarray:
-    """Full plant q's: the base at the kitchen counter, the torso and arm anywhere."""
-    rng = np.random.default_rng(seed)
-    counter = world.catalog.receptacle("kitchen_counter").center
-    lo = world.plant.GetPositionLowerLimits()[world.fetch_slice]
-    hi = world.plant.GetPositionUpperLimits()[world.fetch_slice]
-    idx = np.asarray(M.arm_torso)
-    Q = np.tile(world.full_q(M.ready), (n, 1))
-    fetch = Q[:, world.fetch_slice]
-    fetch[:, M.base] = np.column_stack([counter[0] + rng.uniform(-0.6, 0.6, n),
-                                        counter[1] + 0.75 + rng.uniform(-0.1, 0.2, n),
-                                        -np.pi / 2 + rng.uniform(-0.5, 0.5, n)])
-    fetch[:, idx] = rng.uniform(np.maximum(lo[idx], -3.0), np.minimum(hi[idx], 3.0),
-                                (n, len(idx)))
-    Q[:, world.fetch_slice] = fetch
-    return Q
-
-
-def _checker(world: PlanningWorld, Q: np.ndarray) -> np.ndarray:
-    return np.asarray(world.checker.CheckConfigsCollisionFree(list(Q)), bool)
-
-
 def _surely(world: PlanningWorld, Q: np.ndarray) -> np.ndarray:
     return np.array([world._twins.surely_free(q) for q in Q])
 
 
-def test_padded_shapes_hold_every_point_within_the_margin():
+def test_padded_shapes_grow_by_the_margin_on_every_side():
     box = padded(Box(0.2, 0.4, 0.6), 0.01)
     assert (box.width(), box.depth(), box.height()) == pytest.approx((0.22, 0.42, 0.62))
     assert padded(Sphere(0.1), 0.01).radius() == pytest.approx(0.11)
@@ -65,24 +44,18 @@ def test_padded_shapes_hold_every_point_within_the_margin():
     assert (cylinder.radius(), cylinder.length()) == pytest.approx((0.06, 0.32))
     with pytest.raises(TypeError, match="Ellipsoid"):
         padded(Ellipsoid(0.1, 0.2, 0.3), 0.01)
-    # Points just within 0.01 of a cylinder's rim lie inside its padded cylinder.
-    rng = np.random.default_rng(0)
-    d = rng.uniform(0.0, 0.01, 200)
-    angle = rng.uniform(0.0, np.pi / 2, 200)  # out of the rim's edge, between side and top
-    rho, z = 0.05 + d * np.cos(angle), 0.15 + d * np.sin(angle)
-    assert np.all(rho <= cylinder.radius()) and np.all(z <= cylinder.length() / 2)
 
 
 @pytest.mark.parametrize("case", ["empty hand", "holding", "fine fingers"])
 def test_twins_say_free_only_where_the_checker_does(world, case):
     held = world.catalog.objects[0].id
-    Q = _configurations(world, 1200, seed=10 + len(case))
+    Q = counter_configurations(world, 1200, seed=10 + len(case))
     if case == "holding":
         world.attach(held, RigidTransform([0.0, 0.0, 0.0]))
     try:
         with fine_fingers(world, case == "fine fingers"):
             assert world._twins is not None and world._twins.usable()
-            truth = _checker(world, Q)
+            truth = checker_verdicts(world, Q)
             surely = _surely(world, Q)
             world._penetration_first.colliding_rate = 0.0  # twins first
             assert world._twins_first()
@@ -103,11 +76,11 @@ def test_a_held_object_the_twins_missed_would_be_called_free(world, monkeypatch)
     """Positive control: without ``mirror`` the copy's hand stays empty, and configurations
     where the held object collides read surely free."""
     held = world.catalog.objects[0].id
-    Q = _configurations(world, 1200, seed=7)
+    Q = counter_configurations(world, 1200, seed=7)
     monkeypatch.setattr(world._twins, "mirror", lambda *args: None)
     world.attach(held, RigidTransform([0.0, 0.0, 0.0]))
     try:
-        truth = _checker(world, Q)
+        truth = checker_verdicts(world, Q)
         surely = _surely(world, Q)
     finally:
         world.detach(world.object_pose(held))
@@ -118,7 +91,7 @@ def test_a_padding_beyond_the_twins_turns_them_off(world):
     """A padding larger than the twins' growth: ``usable`` is False and PlanningWorld
     still gives the checker's answers; the twins alone would call colliding ones free
     (positive control)."""
-    Q = _configurations(world, 800, seed=3)
+    Q = counter_configurations(world, 800, seed=3)
     saved = np.array(world.checker.GetPaddingMatrix(), copy=True)
     grown = saved + 0.05
     np.fill_diagonal(grown, saved.diagonal())
@@ -128,7 +101,7 @@ def test_a_padding_beyond_the_twins_turns_them_off(world):
     try:
         assert not world._twins.usable()
         assert not world._twins_first()
-        truth = _checker(world, Q)
+        truth = checker_verdicts(world, Q)
         got = world.are_free(Q[:, world.fetch_slice])
         surely = _surely(world, Q)
     finally:

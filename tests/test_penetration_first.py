@@ -13,6 +13,7 @@ from pydrake.math import RigidTransform
 
 from pact_drake.catalog import load_object_kinds, load_scene
 from pact_drake.fetch import load_fetch_spec
+from tests.counter_samples import checker_verdicts, counter_configurations
 
 M = load_fetch_spec()
 
@@ -20,28 +21,6 @@ M = load_fetch_spec()
 @pytest.fixture(scope="module")
 def world():
     return PlanningWorld(load_scene("apartment"), load_object_kinds(), PlanningConfig())
-
-
-def _configurations(world: PlanningWorld, n: int, seed: int) -> np.ndarray:
-    """Full plant q's: the base beside the kitchen counter, the torso and arm anywhere."""
-    rng = np.random.default_rng(seed)
-    counter = world.catalog.receptacle("kitchen_counter").center
-    lo = world.plant.GetPositionLowerLimits()[world.fetch_slice]
-    hi = world.plant.GetPositionUpperLimits()[world.fetch_slice]
-    idx = np.asarray(M.arm_torso)
-    Q = np.tile(world.full_q(M.ready), (n, 1))
-    fetch = Q[:, world.fetch_slice]
-    fetch[:, M.base] = np.column_stack([counter[0] + rng.uniform(-0.6, 0.6, n),
-                                        counter[1] + 0.75 + rng.uniform(-0.1, 0.2, n),
-                                        -np.pi / 2 + rng.uniform(-0.5, 0.5, n)])
-    fetch[:, idx] = rng.uniform(np.maximum(lo[idx], -3.0), np.minimum(hi[idx], 3.0),
-                                (n, len(idx)))
-    Q[:, world.fetch_slice] = fetch
-    return Q
-
-
-def _checker(world: PlanningWorld, Q: np.ndarray) -> np.ndarray:
-    return np.asarray(world.checker.CheckConfigsCollisionFree(list(Q)), bool)
 
 
 def _penetrates(world: PlanningWorld, Q: np.ndarray) -> np.ndarray:
@@ -60,7 +39,7 @@ def test_penetration_first_gives_the_checkers_answers(world, case):
     q_person[4:7] = [counter[0] + 0.9, counter[1] + 0.9, 0.95]  # beside the robot
     world.set_person_positions(q_person)
     held = world.catalog.objects[0].id
-    Q = _configurations(world, 1200, seed=len(case))
+    Q = counter_configurations(world, 1200, seed=len(case))
     if case == "holding":
         world.attach(held, RigidTransform([0.0, 0.0, 0.0]))
     try:
@@ -68,7 +47,7 @@ def test_penetration_first_gives_the_checkers_answers(world, case):
             fast = world._penetration_first
             assert fast is not None and fast.usable()
             got = fast.are_free(Q)
-            truth = _checker(world, Q)
+            truth = checker_verdicts(world, Q)
             penetrating = _penetrates(world, Q)
     finally:
         if case == "holding":
@@ -90,8 +69,8 @@ def test_a_negative_padding_is_refused_and_would_disagree(world):
     world.checker.SetPaddingMatrix(padding)
     try:
         fast = world._penetration_first
-        Q = _configurations(world, 600, seed=11)
-        truth = _checker(world, Q)
+        Q = counter_configurations(world, 600, seed=11)
+        truth = checker_verdicts(world, Q)
         assert not fast.usable()
         assert np.any(fast.are_free(Q) != truth)
         fast.colliding_rate = 1.0
@@ -105,7 +84,7 @@ def test_a_padding_changed_between_calls_is_in_force_at_once(world):
     checker's matrix changes: a larger padding set after a call decides the next one
     (batch and single), as it does the checker's."""
     fast = world._penetration_first
-    Q = _configurations(world, 600, seed=5)
+    Q = counter_configurations(world, 600, seed=5)
     before = fast.are_free(Q)
     saved = np.array(world.checker.GetPaddingMatrix(), copy=True)
     padding = saved.copy()
@@ -113,7 +92,7 @@ def test_a_padding_changed_between_calls_is_in_force_at_once(world):
     world.checker.SetPaddingMatrix(padding)
     try:
         assert fast.usable()
-        truth = _checker(world, Q)
+        truth = checker_verdicts(world, Q)
         batch = fast.are_free(Q)
         single = np.array([fast.is_free(q) for q in Q])
     finally:
@@ -125,8 +104,8 @@ def test_a_padding_changed_between_calls_is_in_force_at_once(world):
 
 def test_planning_world_takes_the_cheaper_path_with_the_same_answers(world):
     fast = world._penetration_first
-    Q = _configurations(world, 400, seed=3)
-    truth = _checker(world, Q)
+    Q = counter_configurations(world, 400, seed=3)
+    truth = checker_verdicts(world, Q)
     assert 0.3 < 1 - truth.mean() < 0.9  # mostly colliding: the rate crosses the threshold
     fast.colliding_rate = 0.0
     calls = []
@@ -163,9 +142,9 @@ def test_an_all_or_nothing_check_stops_at_the_first_collision(world):
     colliding one."""
     fast = world._penetration_first
     twins = world._twins
-    Q = _configurations(world, 480, seed=7)[:, world.fetch_slice]
+    Q = counter_configurations(world, 480, seed=7)[:, world.fetch_slice]
     valid = world.validity(world.full_q(M.ready)[world.fetch_slice], np.arange(Q.shape[1]))
-    truth = _checker(world, np.array([world.full_q(q) for q in Q]))
+    truth = checker_verdicts(world, np.array([world.full_q(q) for q in Q]))
     paths = (("checker", 0.0, None), ("penetration first", 1.0, twins), ("twins", 0.0, twins))
     try:
         for path, rate, kept in paths:
@@ -189,8 +168,8 @@ def test_a_search_is_the_same_with_all_or_nothing_checks(world):
     """An OMPL search sees the same verdicts and spends the same budget whether edges
     are answered by ``all_free`` (stopping early) or by whole batches."""
     fast = world._penetration_first
-    Q = _configurations(world, 400, seed=9)
-    free = Q[_checker(world, Q)][:, world.fetch_slice]
+    Q = counter_configurations(world, 400, seed=9)
+    free = Q[checker_verdicts(world, Q)][:, world.fetch_slice]
     idx = np.asarray(M.arm_torso)
     posture = free[0]
     start = free[0][idx]
