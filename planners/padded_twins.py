@@ -27,6 +27,7 @@ from __future__ import annotations
 from collections.abc import Callable
 
 import numpy as np
+from pact_drake.planners.penetration_first import body_pair_filters
 from pact_drake.planners.person_shapes import grown
 from pydrake.geometry import (
     Box,
@@ -138,6 +139,7 @@ class PaddedTwins:
         self._twin = {g.get_value(): by_name[names[g] + TWIN_SUFFIX] for g in robot}
         self._held = held.get_value()
         self._held_partners = GeometrySet([self._copy[g.get_value()] for g in held_filtered])
+        self._twin_set = GeometrySet(list(self._twin.values()))
         self._robot_set = GeometrySet([self._copy[g.get_value()] for g in robot]
                                       + list(self._twin.values()))
         filtered = np.asarray(checker.GetFilteredCollisionMatrix(), int)
@@ -153,18 +155,12 @@ class PaddedTwins:
         per_body: dict[int, list] = {}
         for gid, b in body_of.items():
             per_body.setdefault(b, []).append(self._copy[gid.get_value()])
-        declaration = CollisionFilterDeclaration()
-        bodies = sorted(per_body)
-        for i, a in enumerate(bodies):
-            for b in bodies[i + 1:]:
-                if filtered[a, b] == 1:
-                    declaration.ExcludeBetween(GeometrySet(per_body[a]), GeometrySet(per_body[b]))
-        self._apply(declaration)
+        self._apply(body_pair_filters(filtered, per_body))
         self._refilter_held()
 
     def _refilter_held(self) -> None:
         """The held copy against the hand; every twin against the whole robot."""
-        twins = GeometrySet(list(self._twin.values()))
+        twins = self._twin_set
         self._apply(CollisionFilterDeclaration()
                     .ExcludeBetween(GeometrySet([self._copy[self._held]]), self._held_partners)
                     .ExcludeWithin(twins)

@@ -35,6 +35,19 @@ RATE_THRESHOLD = 0.3  # colliding share above which penetration-first checks pay
 RATE_WEIGHT = 0.02  # weight of one configuration in the moving colliding share
 
 
+def body_pair_filters(filtered: np.ndarray, geometries: dict[int, list]
+                      ) -> CollisionFilterDeclaration:
+    """ExcludeBetween the geometries of every two bodies (``geometries``: body index ->
+    geometry ids) that the checker's ``filtered`` matrix filters, both with geometry."""
+    out = CollisionFilterDeclaration()
+    bodies = sorted(b for b, ids in geometries.items() if ids)
+    for i, a in enumerate(bodies):
+        for b in bodies[i + 1:]:
+            if filtered[a, b] == 1:
+                out.ExcludeBetween(GeometrySet(geometries[a]), GeometrySet(geometries[b]))
+    return out
+
+
 class PenetrationFirst:
     """Penetration-first configuration checks with a ``SceneGraphCollisionChecker``'s answers.
 
@@ -74,14 +87,7 @@ class PenetrationFirst:
 
     def declaration(self) -> CollisionFilterDeclaration:
         """ExcludeBetween for every body pair the checker filters (both bodies with geometry)."""
-        out = CollisionFilterDeclaration()
-        n = len(self._geometries)
-        for a in range(n):
-            for b in range(a + 1, n):
-                if self.filtered[a, b] == 1 and self._geometries[a] and self._geometries[b]:
-                    out.ExcludeBetween(GeometrySet(self._geometries[a]),
-                                       GeometrySet(self._geometries[b]))
-        return out
+        return body_pair_filters(self.filtered, dict(enumerate(self._geometries)))
 
     def partners(self, body: int) -> list:
         """Geometries of every body the checker filters ``body`` against."""
