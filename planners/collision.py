@@ -39,7 +39,7 @@ from pact_drake.models import model_path
 from pact_drake.planners.config import PlanningConfig
 from pact_drake.planners.padded_twins import RATE_LIMIT, PaddedTwins
 from pact_drake.planners.penetration_first import PenetrationFirst
-from pact_drake.planners.person_shapes import PersonShapes, grown
+from pact_drake.planners.person_shapes import PersonShapes, grown, signature
 from pact_drake.planners.planar_clearance import (
     GuardCache,
     PlanarGuard,
@@ -191,6 +191,7 @@ class PlanningWorld:
         names = [j.name() for j in self._fetch_joints]
         self._base_q = np.array([names.index(n) for n in BASE_JOINTS], int)
         self._geometry_version = 0  # bumped by every ChangeShape
+        self._set_shapes: dict[int, tuple] = {}  # geometry -> (signature, pose bytes) set last
         self._scene_cache = SceneShadows()
         self._guards = GuardCache()
 
@@ -230,14 +231,20 @@ class PlanningWorld:
 
     # ---------------------------------------------------------------- shapes
 
-    def _change(self, geometry_id, shape: Shape, X_FG: RigidTransform) -> None:
-        """Give a registered geometry a shape and pose (in its frame) in every context.
+    def _change(self, geometry_id, shape: Shape, X_FG: RigidTransform) -> bool:
+        """Give a registered geometry a shape and pose (in its frame) in every context;
+        False (nothing done) where this world set it to that very shape and pose last.
 
         An anchored sphere goes in as the equal-axis ellipsoid: Drake (1.51) measures
         signed distances to a sphere anchored by ``ChangeShape`` at its pose from before
         the change (a fruit at its catalog spot, the person's head sphere parked), while
         ``HasCollisions`` sees it where it is (tests/test_planning_world.py).
         """
+        kind = signature(shape)
+        wanted = (kind, X_FG.GetAsMatrix34().tobytes())
+        if kind is not None and self._set_shapes.get(geometry_id.get_value()) == wanted:
+            return False
+        self._set_shapes[geometry_id.get_value()] = wanted
         if isinstance(shape, Sphere) and geometry_id != self._held_geometry:
             shape = Ellipsoid(shape.radius(), shape.radius(), shape.radius())
         source = self._source_id
@@ -250,6 +257,7 @@ class PlanningWorld:
         self._geometry_version += 1
         if self._twins is not None:
             self._twins.mirror(geometry_id, shape, X_FG)
+        return True
 
     def _held_filter(self) -> CollisionFilterDeclaration:
         return CollisionFilterDeclaration().ExcludeBetween(
@@ -257,8 +265,9 @@ class PlanningWorld:
 
     def _change_held(self, shape: Shape, X_GripperO: RigidTransform) -> None:
         """Reshape the held slot; ChangeShape drops a geometry's filters, so they are
-        declared again in every context."""
-        self._change(self._held_geometry, shape, X_GripperO)
+        declared again in every context (where it changed)."""
+        if not self._change(self._held_geometry, shape, X_GripperO):
+            return
         declaration = self._held_filter()
 
         def refilter(model, context) -> None:

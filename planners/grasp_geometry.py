@@ -114,6 +114,9 @@ def _depth_along(kind: ObjectKind, yaw: float) -> float:
     return _width_across(kind, yaw)
 
 
+_CANDIDATES: dict[tuple, tuple[GraspCandidate, ...]] = {}
+
+
 def grasp_candidates(kind: ObjectKind, *, clearance_margin: float = 0.015) -> list[GraspCandidate]:
     """Top and side grasps of a box, cylinder or sphere, in a fixed order.
 
@@ -125,7 +128,22 @@ def grasp_candidates(kind: ObjectKind, *, clearance_margin: float = 0.015) -> li
     the support (``FLAT_TIP_CLEARANCE``, independent of ``clearance_margin``, so
     the station's welds and the planner agree): the pads pinch its edges below
     its top instead of closing on air above it.
+
+    The set depends on the shape and size alone and is computed once for each (a new
+    list each call; the candidates' arrays are read-only).
     """
+    key = (kind.shape, tuple(float(x) for x in kind.size), float(clearance_margin))
+    if key not in _CANDIDATES:
+        _CANDIDATES[key] = tuple(_read_only(c) for c in _candidates(kind, clearance_margin))
+    return list(_CANDIDATES[key])
+
+
+def _read_only(candidate: GraspCandidate) -> GraspCandidate:
+    candidate.approach_O.setflags(write=False)
+    return candidate
+
+
+def _candidates(kind: ObjectKind, clearance_margin: float) -> list[GraspCandidate]:
     h = float(kind.size[2])
     flat = h < FLAT_HEIGHT
     round_shape = kind.shape in ("cylinder", "sphere")

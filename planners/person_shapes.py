@@ -1,4 +1,5 @@
-"""The person's collision shapes for the planning world, and shapes grown by a margin."""
+"""The person's collision shapes for the planning world; shapes grown by a margin, and
+shapes' signatures (kind and dimensions)."""
 
 from __future__ import annotations
 
@@ -29,6 +30,22 @@ def grown(shape: Shape, margin: float) -> Shape:
     if isinstance(shape, Ellipsoid):
         return Ellipsoid(shape.a() + margin, shape.b() + margin, shape.c() + margin)
     raise TypeError(f"cannot grow a {type(shape).__name__} collision shape")
+
+
+def signature(shape: Shape) -> tuple | None:
+    """A shape's kind and dimensions (equal signatures: the same geometry); None for a
+    kind without one here (a mesh)."""
+    if isinstance(shape, Box):
+        return ("box", shape.width(), shape.depth(), shape.height())
+    if isinstance(shape, Sphere):
+        return ("sphere", shape.radius())
+    if isinstance(shape, Capsule):
+        return ("capsule", shape.radius(), shape.length())
+    if isinstance(shape, Cylinder):
+        return ("cylinder", shape.radius(), shape.length())
+    if isinstance(shape, Ellipsoid):
+        return ("ellipsoid", shape.a(), shape.b(), shape.c())
+    return None
 
 
 class PersonShapes:

@@ -83,6 +83,30 @@ def test_flat_objects_get_top_grasps_across_the_short_side_tips_below_the_top(na
     ]
 
 
+def _values(cands) -> list[tuple]:
+    return [(c.name, c.X_OG.GetAsMatrix4().tolist(), c.half_width, c.open_half_gap,
+             c.closed_half_gap, c.approach_O.tolist(), c.flat) for c in cands]
+
+
+def test_grasp_candidates_are_computed_once_per_shape_size_and_margin():
+    """The set is remembered per (shape, size, margin): the same candidates for an equal
+    kind, a new list each call, read-only arrays; another size or margin gets its own."""
+    import dataclasses
+
+    from pact_drake.planners import grasp_geometry
+
+    kind = KINDS["mug"]
+    first, again = grasp_candidates(kind), grasp_candidates(dataclasses.replace(kind))
+    assert _values(first) == _values(again) and first is not again
+    with pytest.raises(ValueError):
+        first[0].approach_O[0] = 1.0
+    taller = dataclasses.replace(kind, size=(kind.size[0], kind.size[1], kind.size[2] + 0.05))
+    assert _values(grasp_candidates(taller)) == _values(grasp_geometry._candidates(taller, 0.015))
+    assert _values(grasp_candidates(taller)) != _values(first)
+    wider = _values(grasp_candidates(kind, clearance_margin=0.03))
+    assert wider == _values(grasp_geometry._candidates(kind, 0.03)) != _values(first)
+
+
 def test_tall_objects_keep_their_grasps():
     for name in ("mug", "sugar_box", "plush_toy", "toothpaste"):
         cands = grasp_candidates(KINDS[name])

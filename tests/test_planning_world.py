@@ -9,7 +9,7 @@ import pytest
 from pact_drake.planners.collision import PlanningWorld
 from pact_drake.planners.config import PlanningConfig
 from pact_drake.planners.ompl_util import PlanningTimeout, plan_path
-from pact_drake.planners.person_shapes import PersonShapes, grown
+from pact_drake.planners.person_shapes import PersonShapes, grown, signature
 from pydrake.math import RigidTransform
 
 from pact_drake.catalog import load_object_kinds, load_scene
@@ -85,6 +85,42 @@ def test_objects_are_in_the_world_until_removed(world):
         assert not world.is_free(q), "the object is back after without_object"
     finally:
         world.set_object_pose(oid, X)
+
+
+def test_a_shape_and_pose_set_again_is_left_as_it_is(world):
+    """Setting a geometry to the shape and pose it has is skipped (no ChangeShape, the
+    caches kept); every other change is applied. Positive control: the mug moved into the
+    hand collides, and once put back the pairs are as before."""
+    oid = "red_mug"
+    X = world.object_pose(oid)
+    p = X.translation()
+    q = M.with_base(M.ready, np.array([p[0] - 0.75, p[1], 0.0]))
+    X_in_hand = RigidTransform(X.rotation(), world.X_WG(q).translation())
+    world.set_object_pose(oid, X)  # a shape registered with the world is set once
+    version = world._geometry_version
+    pairs_before = world.colliding_pairs(q, CFG.padding_m)
+    world.set_object_pose(oid, RigidTransform(X))  # equal to the pose it has
+    assert world._geometry_version == version
+    try:
+        world.set_object_pose(oid, X_in_hand)
+        assert world._geometry_version == version + 1
+        assert not world.is_free(q)
+        world.set_object_pose(oid, RigidTransform(X_in_hand))
+        assert world._geometry_version == version + 1 and not world.is_free(q)
+    finally:
+        world.set_object_pose(oid, X)
+    assert world._geometry_version == version + 2
+    assert world.colliding_pairs(q, CFG.padding_m) == pairs_before
+
+
+def test_shape_signatures():
+    from pydrake.geometry import Box, Capsule, Cylinder, Ellipsoid, Sphere
+
+    assert signature(Box(1, 2, 3)) == signature(Box(1, 2, 3)) == ("box", 1, 2, 3)
+    assert signature(Capsule(0.1, 0.5)) != signature(Cylinder(0.1, 0.5))
+    assert signature(Sphere(0.1)) != signature(Ellipsoid(0.1, 0.1, 0.1))
+    assert signature(grown(Sphere(0.1), 0.05)) == ("sphere", pytest.approx(0.15))
+    assert signature(Box(1, 2, 3)) != signature(Box(1, 2, 3.001))
 
 
 def test_grown_shapes():
