@@ -240,11 +240,11 @@ class PlanningWorld:
         the change (a fruit at its catalog spot, the person's head sphere parked), while
         ``HasCollisions`` sees it where it is (tests/test_planning_world.py).
         """
-        kind = signature(shape)
+        key, kind = geometry_id.get_value(), signature(shape)
         wanted = (kind, X_FG.GetAsMatrix34().tobytes())
-        if kind is not None and self._set_shapes.get(geometry_id.get_value()) == wanted:
+        if kind is not None and self._set_shapes.get(key) == wanted:
             return False
-        self._set_shapes[geometry_id.get_value()] = wanted
+        self._set_shapes[key] = wanted
         if isinstance(shape, Sphere) and geometry_id != self._held_geometry:
             shape = Ellipsoid(shape.radius(), shape.radius(), shape.radius())
         source = self._source_id
