@@ -1,5 +1,6 @@
 """The station's contact filters (persistent, incremental) filter exactly the pairs that
-the same exclusions declared as Drake transient declarations filter."""
+the same exclusions declared as Drake transient declarations filter; a parked geometry
+(a sleeping object's, out of the proximity engine) counts as excluded against all."""
 
 from __future__ import annotations
 
@@ -19,7 +20,10 @@ def station():
 
 
 def _filtered_rows(inspector, rows, columns) -> np.ndarray:
-    return np.array([[inspector.CollisionFiltered(a, b) for b in columns] for a in rows])
+    """Pair filtered, or either geometry without its proximity role (parked)."""
+    present = {g: inspector.GetProximityProperties(g) is not None for g in rows + columns}
+    return np.array([[not (present[a] and present[b]) or inspector.CollisionFiltered(a, b)
+                      for b in columns] for a in rows])
 
 
 def _reference(station, rows, columns) -> np.ndarray:
@@ -29,7 +33,9 @@ def _reference(station, rows, columns) -> np.ndarray:
     manager = station.scene_graph.collision_filter_manager(sg_context)
     ids = {g.get_value(): g for g in
            station.scene_graph.model_inspector().GetAllGeometryIds(Role.kProximity)}
-    for A, B in station.filters._exclusions.values():
+    exclusions = list(station.filters._exclusions.values())
+    exclusions += [(parked, frozenset(ids)) for _, parked in station.filters._parked.values()]
+    for A, B in exclusions:
         manager.ApplyTransient(CollisionFilterDeclaration().ExcludeBetween(
             GeometrySet([ids[i] for i in A]), GeometrySet([ids[i] for i in B])))
     inspector = station.scene_graph.get_query_output_port().Eval(sg_context).inspector()

@@ -16,6 +16,14 @@ another active exclusion cover. The filtered pairs after any sequence of calls a
 those of the same exclusions declared as transients, so contact is unchanged.
 All of the station context's filters must go through here (a transient declaration
 in that context would make Drake refuse the persistent updates).
+
+A geometry out of all contact for a while (a sleeping object) is better *parked*
+(:meth:`ContactFilters.park`): its proximity role leaves the context, so the broad
+phase no longer updates its bounding box and tests its candidate pairs every step, as
+it does for a filtered geometry. A parked geometry takes part in no pair, as one
+excluded against every other does; :meth:`ContactFilters.unpark` gives the role back
+with the model's filters and those of the active exclusions that involve it.
+Drake returns contact pairs sorted by geometry id, so the contacts are the same.
 """
 
 from __future__ import annotations
@@ -26,8 +34,11 @@ from pydrake.geometry import (
     CollisionFilterDeclaration,
     GeometryId,
     GeometrySet,
+    ProximityProperties,
     Role,
+    RoleAssign,
     SceneGraph,
+    SourceId,
 )
 from pydrake.systems.framework import Context
 
@@ -35,7 +46,8 @@ IdSet = frozenset  # of GeometryId.get_value() ints: set algebra in C, not via p
 
 
 class ContactFilters:
-    """Named ``ExcludeBetween`` exclusions in one SceneGraph context, exact and cheap.
+    """Named ``ExcludeBetween`` exclusions and parked geometries in one SceneGraph
+    context, exact and cheap.
 
     Args:
         scene_graph: the station's SceneGraph (its model filters are the base).
@@ -56,10 +68,11 @@ class ContactFilters:
         self._exclusions: dict[Hashable, tuple[IdSet, IdSet]] = {}
         self._sets: dict[IdSet, GeometrySet] = {}  # GeometrySet per id set, built once
         self._base: dict[int, IdSet] = {}  # model-filtered partners per geometry, lazily
+        self._parked: dict[Hashable, tuple[SourceId, IdSet]] = {}
+        self._properties: dict[int, ProximityProperties] = {}  # the model's, per parked id
 
     def _manager(self):
-        sg_context = self._scene_graph.GetMyMutableContextFromRoot(self._context)
-        return self._scene_graph.collision_filter_manager(sg_context)
+        return self._scene_graph.collision_filter_manager(self._sg_context())
 
     def _geometry_set(self, ids: IdSet) -> GeometrySet:
         found = self._sets.get(ids)
@@ -67,11 +80,47 @@ class ContactFilters:
             found = self._sets[ids] = GeometrySet([self._ids[i] for i in sorted(ids)])
         return found
 
+    def _sg_context(self):
+        return self._scene_graph.GetMyMutableContextFromRoot(self._context)
+
     def active(self, key: Hashable) -> bool:
-        return key in self._exclusions
+        return key in self._exclusions or key in self._parked
 
     def keys(self) -> list[Hashable]:
-        return list(self._exclusions)
+        return list(self._exclusions) + list(self._parked)
+
+    def park(self, key: Hashable, source_id: SourceId, ids: IdSet) -> None:
+        """Take geometries ``ids`` (registered by ``source_id``) out of contact under
+        ``key``: their proximity role leaves the context (no-op if active)."""
+        if key in self._parked:
+            return
+        self._parked[key] = (source_id, ids)
+        sg_context = self._sg_context()
+        for i in sorted(ids):
+            if i not in self._properties:
+                self._properties[i] = self._inspector.GetProximityProperties(self._ids[i])
+            self._scene_graph.RemoveRole(sg_context, source_id, self._ids[i], Role.kProximity)
+
+    def unpark(self, key: Hashable) -> None:
+        """Give park ``key``'s geometries their proximity role back (no-op if inactive),
+        filtered against what the model's filters and the active exclusions filter."""
+        parked = self._parked.pop(key, None)
+        if parked is None:
+            return
+        source_id, ids = parked
+        sg_context = self._sg_context()
+        for i in sorted(ids):
+            self._scene_graph.AssignRole(sg_context, source_id, self._ids[i],
+                                         self._properties[i], RoleAssign.kNew)
+        groups: dict[IdSet, list[int]] = {}
+        for a in sorted(ids):
+            covered = frozenset(self._covered(a)) - self._siblings[a]
+            if covered:
+                groups.setdefault(covered, []).append(a)
+        manager = self._manager() if groups else None
+        for covered, members in groups.items():
+            manager.Apply(CollisionFilterDeclaration().ExcludeBetween(
+                GeometrySet([self._ids[i] for i in members]), self._geometry_set(covered)))
 
     def exclude(self, key: Hashable, set_A: Iterable[GeometryId],
                 set_B: Iterable[GeometryId]) -> None:
@@ -81,7 +130,8 @@ class ContactFilters:
                              frozenset(g.get_value() for g in set_B))
 
     def exclude_ids(self, key: Hashable, A: IdSet, B: IdSet) -> None:
-        """:meth:`exclude` given the ``get_value()`` ids (e.g. ``all_ids``)."""
+        """:meth:`exclude` given the ``get_value()`` ids (e.g. ``all_ids``). Parked
+        geometries are skipped by Drake and covered again when unparked."""
         if key in self._exclusions:
             return
         self._exclusions[key] = (A, B)

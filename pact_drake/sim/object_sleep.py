@@ -1,10 +1,11 @@
 """Sleeping objects: resting objects far from any activity stop costing physics.
 
 Most of a scene's objects rest untouched for hours of simulated time, yet each costs
-the contact solver every step. A *sleeping* object has its contacts filtered out and
-its weight carried by an applied force equal to -m g, with zero velocity: it stays
-exactly where it rests at the cost of a free body. Objects wake when the robot's
-hand, the person's hands or a teleport come near (:meth:`ObjectSleep.update`).
+the contact solver every step. A *sleeping* object is out of contact (its geometries'
+proximity role is parked, :meth:`ContactFilters.park`) and its weight carried by an
+applied force equal to -m g, with zero velocity: it stays exactly where it rests at
+the cost of a free body. Objects wake when the robot's hand, the person's hands or a
+teleport come near (:meth:`ObjectSleep.update`).
 
 :class:`GravityCompensation` is the LeafSystem that applies the supporting forces;
 :class:`ObjectSleep` is the station's bookkeeping of who sleeps (``station.sleep``).
@@ -192,19 +193,19 @@ class ObjectSleep:
         return self.plant.GetPositions(pc)[self._xyz_index]
 
     def _set_sleeping(self, asleep: frozenset) -> None:
-        """Support ``asleep`` bodies against gravity and filter their contacts.
+        """Support ``asleep`` bodies against gravity and take them out of contact.
 
-        Only the bodies whose state changes touch the filters: each sleeping body is
-        one exclusion (its geometries against every proximity geometry) in
-        :class:`~pact_drake.sim.contact_filters.ContactFilters`.
+        Only the bodies whose state changes touch the filters: each sleeping body's
+        geometries are parked in :class:`~pact_drake.sim.contact_filters.ContactFilters`
+        (out of the broad phase, which an exclusion against every geometry is not).
         """
         before = self.support.supported(self.context)
         self.support.set_supported(self.context, asleep)
         for index in sorted(before - asleep, key=int):
-            self.filters.remove(("sleep", index))
+            self.filters.unpark(("sleep", index))
+        source_id = self.plant.get_source_id()
         for index in sorted(asleep - before, key=int):
-            self.filters.exclude_ids(("sleep", index), self._geometries(index),
-                                     self.filters.all_ids)
+            self.filters.park(("sleep", index), source_id, self._geometries(index))
 
     def _geometries(self, index: BodyIndex) -> frozenset:
         """The body's collision geometries (``get_value()`` ids, as the filters take)."""

@@ -12,14 +12,15 @@ The plant holds the Fetch (model instance ``fetch``), the scene welded to the wo
 id). The Fetch is position-controlled by the plant's built-in PD actuators; its
 command (hold a configuration or follow a trajectory) can be swapped at any time.
 The person is kinematic: a SceneGraph geometry source animated from MotionClips;
-its geometry is filtered out of the plant's contact (the plant cannot take contact
-with foreign geometry) but :meth:`Station.person_fetch_distance` measures it.
+its geometry is out of the plant's contact (the plant cannot take contact with foreign
+geometry), parked, but :meth:`Station.person_fetch_distance` measures it.
 Every contact filter of the station's context (the person, carried and sleeping
-objects) is an exclusion in ``station.filters`` (:mod:`pact_drake.sim.contact_filters`).
+objects) is an exclusion or a parked set in ``station.filters``
+(:mod:`pact_drake.sim.contact_filters`).
 
 Sleeping objects (``station.sleep_resting_objects``, on by default): resting objects
 farther than ``wake_radius`` from the robot's gripper/wrist/elbow and the person's
-hands have their contacts filtered and their weight carried, so they stay exactly
+hands are taken out of contact and their weight carried, so they stay exactly
 still at almost no cost; :mod:`pact_drake.sim.object_sleep`. Sleep is decided in
 :meth:`Station.advance` / :meth:`Station.advance_to` / :meth:`Station.play_clip`:
 always advance through those (or call :meth:`Station.wake_all` before stepping
@@ -203,17 +204,16 @@ class Station:
         ]
 
     def _filter_person_from_physics(self, on: bool) -> None:
-        """The person is kinematic: exclude its geometry from contact with the plant's.
+        """The person is kinematic: take its geometry out of contact with the plant's.
 
-        An exclusion in ``self.filters``, so :meth:`person_fetch_distance` can lift it.
+        Parked in ``self.filters`` (out of the broad phase while it moves every step),
+        so :meth:`person_fetch_distance` can bring it back to measure.
         """
-        if on and not self.filters.active("person"):
-            person = self.person_geometry_ids()
-            inspector = self.scene_graph.model_inspector()
-            others = [g for g in inspector.GetAllGeometryIds(Role.kProximity) if g not in person]
-            self.filters.exclude("person", person, others)
-        elif not on:
-            self.filters.remove("person")
+        if on:
+            self.filters.park("person", self.animator.source_id,
+                              frozenset(g.get_value() for g in self.person_geometry_ids()))
+        else:
+            self.filters.unpark("person")
 
     def person_fetch_distance(self, max_distance: float = 2.0) -> float:
         """Smallest signed distance between the person and the Fetch (``max_distance``
