@@ -8,10 +8,10 @@ On a settled station (most objects asleep) it times, in CPU seconds
 * one ``ObjectSleep.update()`` that changes nothing (the decision itself);
 * one physics step with all objects asleep;
 * one change of the sleeping set (one object woken, then put back to sleep) through
-  the station's filters (sleeping objects are parked there, out of the proximity
-  engine, since the nineteenth session), and, as the reference, through one Drake transient
-  declaration over the whole sleeping set, removed and declared again on each change
-  (the mechanism before issue #20's change), on a second context with the person's
+  the station's filters (which park a sleeping object's geometries out of the
+  proximity engine), and, as the reference, through one Drake transient declaration
+  over the whole sleeping set, removed and declared again on each change (the
+  mechanism before issue #20's change), on a second context with the person's
   transient filter below it as the station had.
 
 Then the person walks past ``--stops`` receptacles (a kinematic clip through their

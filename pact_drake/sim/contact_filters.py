@@ -34,7 +34,6 @@ from pydrake.geometry import (
     CollisionFilterDeclaration,
     GeometryId,
     GeometrySet,
-    ProximityProperties,
     Role,
     RoleAssign,
     SceneGraph,
@@ -69,7 +68,6 @@ class ContactFilters:
         self._sets: dict[IdSet, GeometrySet] = {}  # GeometrySet per id set, built once
         self._base: dict[int, IdSet] = {}  # model-filtered partners per geometry, lazily
         self._parked: dict[Hashable, tuple[SourceId, IdSet]] = {}
-        self._properties: dict[int, ProximityProperties] = {}  # the model's, per parked id
 
     def _manager(self):
         return self._scene_graph.collision_filter_manager(self._sg_context())
@@ -97,13 +95,12 @@ class ContactFilters:
         self._parked[key] = (source_id, ids)
         sg_context = self._sg_context()
         for i in sorted(ids):
-            if i not in self._properties:
-                self._properties[i] = self._inspector.GetProximityProperties(self._ids[i])
             self._scene_graph.RemoveRole(sg_context, source_id, self._ids[i], Role.kProximity)
 
     def unpark(self, key: Hashable) -> None:
-        """Give park ``key``'s geometries their proximity role back (no-op if inactive),
-        filtered against what the model's filters and the active exclusions filter."""
+        """Give park ``key``'s geometries their proximity role back (the model's
+        properties; no-op if inactive), filtered against what the model's filters and
+        the active exclusions filter."""
         parked = self._parked.pop(key, None)
         if parked is None:
             return
@@ -111,16 +108,14 @@ class ContactFilters:
         sg_context = self._sg_context()
         for i in sorted(ids):
             self._scene_graph.AssignRole(sg_context, source_id, self._ids[i],
-                                         self._properties[i], RoleAssign.kNew)
+                                         self._inspector.GetProximityProperties(self._ids[i]),
+                                         RoleAssign.kNew)
         groups: dict[IdSet, list[int]] = {}
         for a in sorted(ids):
             covered = frozenset(self._covered(a)) - self._siblings[a]
             if covered:
                 groups.setdefault(covered, []).append(a)
-        manager = self._manager() if groups else None
-        for covered, members in groups.items():
-            manager.Apply(CollisionFilterDeclaration().ExcludeBetween(
-                GeometrySet([self._ids[i] for i in members]), self._geometry_set(covered)))
+        self._apply(groups, allow=False)
 
     def exclude(self, key: Hashable, set_A: Iterable[GeometryId],
                 set_B: Iterable[GeometryId]) -> None:
@@ -153,10 +148,16 @@ class ContactFilters:
                 # Same-frame pairs (a with itself too) are invariant: Allow leaves them
                 # filtered, and one frame's geometries then share one declaration.
                 groups.setdefault(free | (B & self._siblings[a]), []).append(a)
+        self._apply(groups, allow=True)
+
+    def _apply(self, groups: dict[IdSet, list[int]], *, allow: bool) -> None:
+        """Allow (or exclude) each group's geometries against its partner id set."""
         manager = self._manager() if groups else None
-        for free, ids in groups.items():
-            manager.Apply(CollisionFilterDeclaration().AllowBetween(
-                GeometrySet([self._ids[i] for i in ids]), self._geometry_set(free)))
+        for partners, members in groups.items():
+            declaration = CollisionFilterDeclaration()
+            between = declaration.AllowBetween if allow else declaration.ExcludeBetween
+            manager.Apply(between(GeometrySet([self._ids[i] for i in members]),
+                                  self._geometry_set(partners)))
 
     def _covered(self, a: int) -> set[int]:
         """Partners of ``a`` filtered by the model or by an active exclusion."""

@@ -12,8 +12,8 @@ The plant holds the Fetch (model instance ``fetch``), the scene welded to the wo
 id). The Fetch is position-controlled by the plant's built-in PD actuators; its
 command (hold a configuration or follow a trajectory) can be swapped at any time.
 The person is kinematic: a SceneGraph geometry source animated from MotionClips;
-its geometry is out of the plant's contact (the plant cannot take contact with foreign
-geometry), parked, but :meth:`Station.person_fetch_distance` measures it.
+its geometry is parked out of the plant's contact (the plant cannot take contact with
+foreign geometry), and :meth:`Station.person_fetch_distance` unparks it to measure.
 Every contact filter of the station's context (the person, carried and sleeping
 objects) is an exclusion or a parked set in ``station.filters``
 (:mod:`pact_drake.sim.contact_filters`).
