@@ -6,7 +6,9 @@ private temp dir and auth token), torn down in a ``finally`` by their process
 groups. ``pact-drake benchmark --ray-address`` runs a small sweep there: its
 records equal those of the same sweep in spawn workers, field for field except the
 wall-clock ones, and the episodes ran on both nodes. Then a node is killed (its
-raylet and workers, found through /proc, SIGKILL) while an episode runs on it: Ray retries the task,
+raylet and workers, found through /proc, SIGKILL) while an episode runs on it (one
+that a process of the node started, its episode.log says, and past its first
+checkpoint): Ray retries the task,
 the episode resumes its run directory, the sweep finishes, and the records still
 equal the spawn sweep's.
 """
@@ -16,6 +18,7 @@ from __future__ import annotations
 import contextlib
 import json
 import os
+import re
 import secrets
 import shutil
 import signal
@@ -35,7 +38,7 @@ ray = pytest.importorskip("ray", reason="the 'cluster' extra (ray[default]) is n
 
 BIN = Path(sys.executable).parent
 SWEEP = ["--methods", "No-Ask,ASK-RL", "--settings", "same_person_same_scene", "--types", "1",
-         "--seeds", "0", "--fidelity", "none", "--days", "1", "--steps-per-day", "6",
+         "--seeds", "0", "--fidelity", "none", "--days", "1", "--steps-per-day", "12",
          "--no-report", "--no-progress"]
 RUN_NAMES = ("type1/same_person_same_scene/No-Ask/seed0",
              "type1/same_person_same_scene/ASK-RL/seed0")
@@ -184,7 +187,7 @@ def cluster():
 def _same_records(a: Path, b: Path) -> None:
     for name in RUN_NAMES:
         ra, rb = read_records(a / name), read_records(b / name)
-        assert len(ra) == 6 and ra == rb, name
+        assert len(ra) == 12 and ra == rb, name
 
 
 def test_a_sweep_on_two_ray_nodes_matches_spawn_workers(cluster, spawn_sweep, tmp_path):
@@ -204,21 +207,35 @@ def _complete(run: Path) -> bool:
     return False
 
 
+def _started_by(run: Path) -> int | None:
+    """The pid of the process that last started or resumed ``run`` (its episode.log)."""
+    with contextlib.suppress(OSError):
+        text = (run / "logs" / "episode.log").read_text()
+        pids = re.findall(r" (?:started|resumed at step .*) \(host .*, pid (\d+)\)$", text, re.M)
+        return int(pids[-1]) if pids else None
+    return None
+
+
 def _sweep_losing_node_1(cluster, out: Path) -> str | None:
-    """Run the sweep and kill node 1 once both episodes are past their first checkpoint and
-    neither has finished; the driver's output, or None where an episode finished first."""
+    """Run the sweep and kill node 1 once the episode running there (a process of node 1
+    started it) is past its first checkpoint and not finished; the driver's output, or
+    None where that episode finished before it was seen mid-run."""
     driver = _benchmark(out, "--ray-address", cluster.address, env=cluster.env)
     try:
         deadline = time.monotonic() + 600
-        while not all((out / n / "checkpoint").exists() for n in RUN_NAMES):
-            assert driver.poll() is None, driver.communicate()[0][-4000:]
-            assert time.monotonic() < deadline, "the episodes never started"
-            time.sleep(0.1)
-        if any(_complete(out / n) for n in RUN_NAMES):
-            return None  # on a loaded machine one episode can finish before the other starts
-        killed = cluster.kill_node(1)
-        assert len(killed) >= 3, killed  # ray start, its raylet and at least one worker
-        return _finish(driver)
+        while driver.poll() is None:
+            assert time.monotonic() < deadline, "no episode on node 1 passed its first checkpoint"
+            on_node_1 = set(_descendants(cluster.nodes[1][0].pid))
+            for run in (out / n for n in RUN_NAMES):
+                if _started_by(run) in on_node_1 and (run / "checkpoint").exists():
+                    if _complete(run):
+                        return None
+                    killed = cluster.kill_node(1)
+                    assert len(killed) >= 3, killed  # ray start, its raylet and at least one worker
+                    return _finish(driver)
+            time.sleep(0.05)
+        _finish(driver)
+        return None
     finally:
         if driver.poll() is None:
             driver.kill()
@@ -232,8 +249,8 @@ def test_a_lost_node_is_retried_and_the_sweep_finishes(cluster, spawn_sweep, tmp
         if text is not None:
             break
     else:
-        pytest.fail("in 3 sweeps an episode always finished before the other passed its first "
-                    "checkpoint: the node was never lost mid-episode")
+        pytest.fail("in 3 sweeps node 1's episode always finished before it was seen past its "
+                    "first checkpoint: the node was never lost mid-episode")
     index = json.loads((out / "sweep.json").read_text())
     assert [e["error"] for e in index] == [None, None], text[-4000:]
     assert len({e["node"] for e in index}) == 1  # the lost episode finished on the head

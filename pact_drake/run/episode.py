@@ -63,7 +63,7 @@ from pact_drake.run.embodiment import FIDELITIES, make_embodiment
 from pact_drake.run.perception import PerceptionConfig
 from pact_drake.run.perception.unseen import unseen_first_task
 from pact_drake.run.protocol import DayPlan, day_schedule, hours
-from pact_drake.run.run_dir import RunDir, RunDirError
+from pact_drake.run.run_dir import RunDir, RunDirError, process_label
 from pact_drake.run.scene_state import SceneState, move_object
 from pact_drake.seeding import derive_seed
 from pact_drake.world import (
@@ -522,11 +522,11 @@ def _run_episode(scenario, run_dir: str | Path | RunDir, *, progress: bool, resu
         if notes:
             message += " (newer checkpoint damaged: " + "; ".join(notes) + ")"
             print(f"warning: {rd.path}: {message}", file=sys.stderr)
-        rd.log(message)
+        rd.log(f"{message} ({process_label()})")
     else:
         rd.refuse_records_without_checkpoint(notes)  # never truncates a record
         episode = Episode(scenario, rd, robot_factory=robot_factory, logger=logger)
-        rd.log("started")
+        rd.log(f"started ({process_label()})")
     if episode.llm_backend is not None:
         from pact_drake.run.llm import llm_meta
 

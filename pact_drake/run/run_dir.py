@@ -14,7 +14,7 @@ Layout of one episode's directory::
         COMPLETE           written last: the checkpoint is whole
       metrics/           summary.json, per_day.csv, per_step.csv
       figures/           PNG figures (report)
-      logs/episode.log
+      logs/episode.log   started / resumed (host, pid), step errors, interruptions
 
 A checkpoint is written into ``checkpoint.tmp`` and swapped in with renames;
 the one before it is kept as ``checkpoint.prev``, so a kill at any moment leaves a
@@ -41,6 +41,7 @@ import json
 import os
 import pickle
 import shutil
+import socket
 from collections.abc import Callable, Iterable, Sequence
 from pathlib import Path
 from typing import Any
@@ -70,6 +71,12 @@ class FormatVersionError(RunDirError):
 
 def _now() -> str:
     return _dt.datetime.now(_dt.UTC).isoformat(timespec="seconds")
+
+
+def process_label() -> str:
+    """``host H, pid P``: the process that starts or resumes a run (a sweep's runs can
+    spread over the nodes of a cluster), for its log."""
+    return f"host {socket.gethostname()}, pid {os.getpid()}"
 
 
 def _write_json(path: Path, data: Any) -> None:
