@@ -6,7 +6,8 @@
 For each fidelity it runs the default scenario's day through the CLI
 (``pact-drake run``, exactly the README's main job, MCAP log included) into a
 temporary folder, twice: once plain, for the true wall time and the step
-phases the records time themselves (``StepRecord.timings``), and once under
+phases the records time themselves (``StepRecord.timings``, with the median
+step: the issue target "kinematic step, median"), and once under
 ``cProfile``, for the breakdown into station build, person clip playback,
 perception, reasoning, each planning stage, simulation, logging and
 checkpointing (each stage is the cumulative time of the functions that do
@@ -25,6 +26,7 @@ import tempfile
 import time
 from pathlib import Path
 
+import numpy as np
 from pact_drake.planners.collision import PlanningWorld
 
 # stage -> (path fragment, function name) pairs whose cumulative times add up;
@@ -111,6 +113,11 @@ def phase_table(records: list[dict]) -> list[tuple[str, float]]:
     return sorted(totals.items(), key=lambda kv: -kv[1])
 
 
+def step_seconds(records: list[dict]) -> list[float]:
+    """Each step's timed phases summed (its wall time less checkpointing and logging)."""
+    return [sum(float(v) for v in (rec.get("timings") or {}).values()) for rec in records]
+
+
 def report(fidelity: str, days: int, overrides: list[str], top: int, plain: bool) -> None:
     print(f"\n=== fidelity {fidelity}: {days} day(s) of the default scenario ===")
     if plain:
@@ -119,6 +126,10 @@ def report(fidelity: str, days: int, overrides: list[str], top: int, plain: bool
         print(f"plain run: {wall:.1f} s wall for {len(records)} steps "
               f"({wall / max(len(records), 1):.2f} s per step); "
               f"physical success {sum(success)}/{len(success)}")
+        steps = np.array(step_seconds(records))
+        if steps.size:
+            print(f"one step (its timed phases): median {np.median(steps):.2f} s, "
+                  f"p90 {np.percentile(steps, 90):.2f} s, max {steps.max():.2f} s")
         print(f"{'step phase (StepRecord.timings)':44s}{'total s':>10s}{'per step':>10s}")
         for key, total in phase_table(records):
             print(f"{key:44s}{total:10.1f}{total / max(len(records), 1):10.2f}")
