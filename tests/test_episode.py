@@ -8,7 +8,9 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import signal
+import socket
 import subprocess
 import sys
 import time
@@ -172,6 +174,11 @@ def test_killed_subprocess_resumes_identically(tmp_path):
     result = run_episode(_scenario(**sc_args), tmp_path / "cut", progress=False, resume=True)
     assert result.resumed_from == checkpointed
     assert _records(tmp_path / "cut") == _records(tmp_path / "clean")
+    log = (tmp_path / "cut" / "logs" / "episode.log").read_text()  # who ran it, and where
+    host = socket.gethostname()
+    assert f" started (host {host}, pid {proc.pid})\n" in log
+    assert re.search(rf" resumed at step {checkpointed} from checkpoint[^\n]* "
+                     rf"\(host {re.escape(host)}, pid {os.getpid()}\)\n", log)
 
 
 def test_failing_component_is_recorded_and_the_episode_goes_on(tmp_path):
