@@ -90,6 +90,9 @@ class Embodiment(Protocol):
     def restore(self, scene: SceneState, state: dict[str, Any]) -> None:
         """Put the world back into a checkpoint's ``state`` for ``scene``."""
 
+    def close(self) -> None:
+        """Release the processes it started (idempotent)."""
+
 
 @dataclasses.dataclass
 class CatalogEmbodiment:
@@ -131,6 +134,9 @@ class CatalogEmbodiment:
     def restore(self, scene: SceneState, state: dict[str, Any]) -> None:
         pass
 
+    def close(self) -> None:
+        pass
+
 
 class StationEmbodiment:
     """Fidelities ``physics`` and ``kinematic``: a Drake station per scene (built lazily)."""
@@ -153,6 +159,7 @@ class StationEmbodiment:
         self.frames_dir: Path | None = (Path(logger.run_dir) / "frames"
                                         if getattr(logger, "run_dir", None) else None)
         self.last_watch = None  # the last first task's Watch (sighting, keyframes, timing)
+        self._label_worker = None  # pact_drake.run.perception.label_worker.LabelWorker
 
     def goal_check(self, goal: Goal, catalog: SceneCatalog) -> tuple[bool, str]:
         """The robot's feasibility check of ``goal`` in ``catalog`` (its scene knowledge)."""
@@ -165,31 +172,37 @@ class StationEmbodiment:
     def _ensure_station(self, scene: str) -> None:
         if self.station_scene == scene:
             return
-        from pact_drake.sim.execution import AssistanceExecutor, build_assistance_station
-        from pact_drake.sim.head_camera import add_head_camera
+        from pact_drake.run.perception.label_worker import camera_station
+        from pact_drake.sim.execution import AssistanceExecutor
 
-        scenario = dataclasses.replace(
-            self.scenario, station=dataclasses.replace(self.scenario.station, scene=scene))
+        self.close()  # a worker renders the old scene's station
         kwargs = dict(self.logger.station_kwargs()) if self.logger is not None else {}
-        logger_hook = kwargs.pop("before_build", None)
-        mounted = []
-
-        def before_build(builder, plant, animator, handles) -> None:
-            mounted.append(add_head_camera(builder, plant, handles.scene_graph, animator,
-                                           handles.fetch))
-            if logger_hook is not None:
-                logger_hook(builder, plant, animator, handles)
-
-        self.station = build_assistance_station(scenario, before_build=before_build, **kwargs)
-        self.camera = mounted[0]
-        self.camera.detach(self.station)  # images come from the camera's render context
+        self.station, self.camera = camera_station(self.scenario, scene, kwargs)
         if self.logger is not None:
             self.logger.on_station(self.station)
         self._fetch_q0 = self.station.fetch_positions()
-        self.executor = AssistanceExecutor(self.station, scenario.planning,
+        self.executor = AssistanceExecutor(self.station, self.scenario.planning,
                                            derive_seed(self.seed, "execution", scene),
                                            self.fidelity)
         self.station_scene = scene
+
+    def _worker(self):
+        """The station's label worker, started at the first clip (None when off, and in
+        a daemonic process, which may not start one)."""
+        import multiprocessing
+
+        if (self._label_worker is None and self.perception.label_worker
+                and not multiprocessing.current_process().daemon):
+            from pact_drake.run.perception.label_worker import LabelWorker
+
+            self._label_worker = LabelWorker(self.scenario, self.station_scene)
+        return self._label_worker
+
+    def close(self) -> None:
+        """Stop the label worker, if any (the station stays usable)."""
+        if self._label_worker is not None:
+            self._label_worker.close()
+            self._label_worker = None
 
     def start_day(self, scene: SceneState) -> None:
         """Objects to their catalog poses, the person and the Fetch to their starts."""
@@ -237,7 +250,7 @@ class StationEmbodiment:
         # Hybrid fidelity simulates the person's clip as physics does.
         clip_fidelity = "physics" if self.fidelity == "hybrid" else self.fidelity
         watch = watch_clip(self.station, self.camera, clip, self.perception, clip_fidelity,
-                           set_down=lambda: self._set_down(scene, clip))
+                           set_down=lambda: self._set_down(scene, clip), worker=self._worker())
         if clip_fidelity != "physics":
             self._jump_to_clip_end(scene, clip)
         after = self._object_positions(scene)

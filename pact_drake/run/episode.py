@@ -568,6 +568,7 @@ def _run_episode(scenario, run_dir: str | Path | RunDir, *, progress: bool, resu
         rd.mark("failed", steps=n_records)
         raise
     finally:
+        episode.embodiment.close()  # its label worker
         if bar is not None:
             bar.close()
         if own_logger is not None:

@@ -57,13 +57,15 @@ class EpisodeOutcome:
 
 
 def _limit_threads() -> None:
-    """One BLAS / torch thread per worker (workers already run in parallel); quiet
-    where the parent is (``--no-progress``)."""
+    """One BLAS / torch thread per worker and no label worker (workers already run in
+    parallel); quiet where the parent is (``--no-progress``)."""
+    from pact_drake.run.perception.config import LABEL_WORKER_ENV
     from pact_drake.run.quiet import apply_inherited
 
     apply_inherited()
     for var in ("OMP_NUM_THREADS", "MKL_NUM_THREADS", "OPENBLAS_NUM_THREADS"):
         os.environ.setdefault(var, "1")
+    os.environ.setdefault(LABEL_WORKER_ENV, "0")
     os.environ.setdefault("TOKENIZERS_PARALLELISM", "false")
     os.environ.setdefault("HF_HUB_OFFLINE", "1")
     os.environ.setdefault("TRANSFORMERS_OFFLINE", "1")

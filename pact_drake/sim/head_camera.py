@@ -43,6 +43,8 @@ from pydrake.geometry import (
 from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.systems.sensors import CameraInfo, RgbdSensor
 
+from pact_drake.sim.human_animator import PersonCommand
+
 CAMERA_LINK = "head_tilt_link"
 PERSON_LABEL = 9000
 RENDERER = "pact_head_vtk"
@@ -72,6 +74,16 @@ class HeadCameraConfig:
         return np.array(info.intrinsic_matrix())
 
 
+@dataclass(frozen=True)
+class FrameState:
+    """What a label image depends on: the station time, the plant's positions (Fetch,
+    objects) and the person's 18-vector pose. Picklable: a label worker renders it."""
+
+    time: float
+    q: np.ndarray
+    person_pose: np.ndarray
+
+
 class HeadCamera:
     """The mounted sensor. Images come from the camera's render context, synced from the
     station's context before each one; the pose of the optical frame from the station's."""
@@ -97,13 +109,17 @@ class HeadCamera:
             context = self.scene_graph.GetMyMutableContextFromRoot(station.context)
             self.scene_graph.RemoveRenderer(context, RENDERER)
 
-    def render_context(self, station):
-        """The render context (made on first use), synced to the station's state now:
-        time, the plant's positions (Fetch, objects) and the person's command."""
+    def _root(self, station):
+        """The render context's root (made on first use); the renderer detached."""
         self.detach(station)
         if self._render is None or self._render[0] is not station.context:
             self._render = (station.context, station.diagram.CreateDefaultContext())
-        root = self._render[1]
+        return self._render[1]
+
+    def render_context(self, station):
+        """The render context (made on first use), synced to the station's state now:
+        time, the plant's positions (Fetch, objects) and the person's command."""
+        root = self._root(station)
         root.SetTime(station.context.get_time())
         plant = station.plant
         plant.SetPositions(plant.GetMyMutableContextFromRoot(root),
@@ -112,6 +128,25 @@ class HeadCamera:
         animator.set_command(animator.GetMyMutableContextFromRoot(root),
                              animator.command(station.animator_context()))
         return self.sensor.GetMyContextFromRoot(root)
+
+    def frame_state(self, station) -> FrameState:
+        """What a label image depends on, now (see :class:`FrameState`)."""
+        return FrameState(float(station.context.get_time()),
+                          station.plant.GetPositions(station.plant_context()).copy(),
+                          station.person_pose())
+
+    def label_of(self, station, state: FrameState) -> np.ndarray:
+        """(H, W) int label image of ``state`` (the station's own state is not read), the
+        same image :meth:`label` renders when the station is in that state."""
+        root = self._root(station)
+        root.SetTime(state.time)
+        plant = station.plant
+        plant.SetPositions(plant.GetMyMutableContextFromRoot(root), state.q)
+        animator = station.animator
+        animator.set_command(animator.GetMyMutableContextFromRoot(root),
+                             PersonCommand(pose=np.array(state.person_pose, float)))
+        img = self.sensor.label_image_output_port().Eval(self.sensor.GetMyContextFromRoot(root))
+        return np.array(img.data, copy=True).reshape(self.config.height, self.config.width)
 
     def X_WC(self, station) -> RigidTransform:
         """The optical frame's pose in W now."""

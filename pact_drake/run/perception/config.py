@@ -2,10 +2,13 @@
 
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass, field
 
 from pact_drake.run.perception.pose_tracker import NoiseModel
 from pact_drake.run.perception.visibility import CameraModel
+
+LABEL_WORKER_ENV = "PACT_LABEL_WORKER"  # "0": no label worker (PerceptionConfig.label_worker)
 
 
 @dataclass(frozen=True)
@@ -17,6 +20,10 @@ class PerceptionConfig:
         label_every: render the label image (visibility) every this many frames; the
             frames between keep the last rendered frame's visibility (rendered fidelities).
         keyframes: colour keyframes saved as PNG (rendered fidelities).
+        label_worker: render label images in a second process too (rendered
+            fidelities; :mod:`pact_drake.run.perception.label_worker`): the same images,
+            so the same records; off (or ``PACT_LABEL_WORKER=0``), the episode's process
+            renders them all.
         moved_threshold_m: an object whose observed centre moved farther than this
             between its first and last sightings has moved.
         receptacle_tol_m: height tolerance for the true pose of an object on a receptacle
@@ -32,6 +39,7 @@ class PerceptionConfig:
     camera_rate_hz: float = 5.0
     label_every: int = 1
     keyframes: int = 4
+    label_worker: bool = field(default_factory=lambda: os.environ.get(LABEL_WORKER_ENV) != "0")
     moved_threshold_m: float = 0.10
     receptacle_tol_m: float = 0.04
     observed_receptacle_tol_m: float = 0.08

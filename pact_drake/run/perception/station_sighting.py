@@ -5,7 +5,8 @@ the Fetch's head tracking the person, and at every camera frame reads the camera
 the simulated person's pose and the object poses off the station; every
 ``PerceptionConfig.label_every`` frames it renders the label image to decide which
 keypoints and objects are visible (the frames between keep that visibility), and it
-renders colour keyframes.
+renders colour keyframes. A label worker (:mod:`.label_worker`) may render label images
+in a second process; the images, and so the sighting, are the same.
 
 * physics: the head follows a commanded trajectory (its PD controllers track it) and a
   simulator monitor takes the frames while ``Station.play_clip`` simulates;
@@ -62,12 +63,16 @@ def keyframe_indices(n_frames: int, count: int) -> set[int]:
 
 
 def watch_clip(station, camera, clip: MotionClip, config: PerceptionConfig, fidelity: str,
-               set_down: Callable[[], None] | None = None) -> Watch:
-    """Watch ``clip`` in ``station`` through ``camera`` (a HeadCamera)."""
+               set_down: Callable[[], None] | None = None, worker=None) -> Watch:
+    """Watch ``clip`` in ``station`` through ``camera`` (a HeadCamera). ``worker``: a
+    :class:`~pact_drake.run.perception.label_worker.LabelWorker` for this station, which
+    renders label images once it is ready: all of them while physics plays the clip
+    (they overlap the simulation), every other one in kinematic (two cores share them).
+    The result is the same with or without it."""
     from pydrake.systems.framework import EventStatus
     from pydrake.trajectories import PiecewisePolynomial
 
-    from pact_drake.sim.head_camera import PERSON_LABEL
+    from pact_drake.run.perception.label_worker import FrameJob, visibility
     from pact_drake.sim.human_animator import X_HO_CARRY
 
     st = station
@@ -91,9 +96,16 @@ def watch_clip(station, camera, clip: MotionClip, config: PerceptionConfig, fide
     watch = Watch(Sighting(times, out["R"], out["p"], head, out["person"], out["kp"], ids,
                            out["obj"], out["ov"]))
     render_s = [0.0, 0.0]
-
     every = max(1, int(config.label_every))
-    rendered = [0]
+    seen: dict[int, tuple[np.ndarray, np.ndarray]] = {}  # rendered frame -> (kp, ov)
+    sent = [0]
+
+    def render_here(job: FrameJob) -> None:
+        t0, c0 = time.perf_counter(), time.process_time()
+        label = camera.label_of(st, job.state)
+        render_s[0] += time.perf_counter() - t0
+        render_s[1] += time.process_time() - c0
+        seen[job.k] = visibility(camera, label, job)
 
     def record(k: int) -> None:
         X_WC = camera.X_WC(st)
@@ -102,18 +114,16 @@ def watch_clip(station, camera, clip: MotionClip, config: PerceptionConfig, fide
             X_WC.translation(), pose
         for m, oid in enumerate(ids):
             out["obj"][k, m] = st.object_pose(oid).translation()
-        if k % every and k > 0:  # between label renders: the last rendered visibility
-            out["kp"][k], out["ov"][k] = out["kp"][k - 1], out["ov"][k - 1]
-        else:
-            t0, c0 = time.perf_counter(), time.process_time()
-            label = camera.label(st)
-            render_s[0] += time.perf_counter() - t0
-            render_s[1] += time.process_time() - c0
-            rendered[0] += 1
-            kps = keypoints(pose[None])[0]
-            out["kp"][k] = camera.seen(label, X_WC, kps, np.full(len(kps), PERSON_LABEL))
-            seen_labels = camera.visible_labels(label)
-            out["ov"][k] = [int(lb) in seen_labels for lb in labels]
+        if k % every == 0:  # between label renders: the last rendered visibility
+            job = FrameJob(k, camera.frame_state(st), out["R"][k].copy(), out["p"][k].copy(),
+                           keypoints(pose[None])[0], labels)
+            remote = worker is not None and worker.available and (
+                fidelity == "physics" or 2 * sent[0] < k // every + 1)
+            if remote:
+                worker.submit(job)
+                sent[0] += 1
+            else:
+                render_here(job)
         if k in keys:
             watch.keyframes.append(Keyframe(float(st.context.get_time()), camera.color(st),
                                             out["R"][k].copy(), out["p"][k].copy()))
@@ -153,6 +163,16 @@ def watch_clip(station, camera, clip: MotionClip, config: PerceptionConfig, fide
             q[ih] = head[k]
             st.set_fetch_positions(q)
             record(k)
-    watch.render_ms_per_frame = 1000.0 * render_s[0] / max(rendered[0], 1)
-    watch.render_cpu_ms_per_frame = 1000.0 * render_s[1] / max(rendered[0], 1)
+    here = len(seen)
+    if worker is not None:
+        answers, left = worker.collect()
+        seen.update(answers)
+        for job in left:
+            render_here(job)
+        here += len(left)
+    for k in range(T):
+        out["kp"][k], out["ov"][k] = seen[k] if k in seen else (out["kp"][k - 1],
+                                                                 out["ov"][k - 1])
+    watch.render_ms_per_frame = 1000.0 * render_s[0] / max(here, 1)
+    watch.render_cpu_ms_per_frame = 1000.0 * render_s[1] / max(here, 1)
     return watch
