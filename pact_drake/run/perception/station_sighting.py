@@ -46,8 +46,9 @@ class Keyframe:
 @dataclass
 class Watch:
     """What watching a clip produced: the sighting, keyframes, label-image render time per
-    rendered frame (wall clock, and this process's CPU time: on a shared machine the
-    latter is the cost of the render itself)."""
+    frame rendered in this process (wall clock, and this process's CPU time: on a shared
+    machine the latter is the cost of the render itself; a label worker's frames are not
+    timed)."""
 
     sighting: Sighting
     keyframes: list[Keyframe] = field(default_factory=list)
@@ -114,7 +115,7 @@ def watch_clip(station, camera, clip: MotionClip, config: PerceptionConfig, fide
             X_WC.translation(), pose
         for m, oid in enumerate(ids):
             out["obj"][k, m] = st.object_pose(oid).translation()
-        if k % every == 0:  # between label renders: the last rendered visibility
+        if k % every == 0:  # a rendered frame; those between keep its visibility
             job = FrameJob(k, camera.frame_state(st), out["R"][k].copy(), out["p"][k].copy(),
                            keypoints(pose[None])[0], labels)
             remote = worker is not None and worker.available and (
