@@ -114,10 +114,30 @@ def test_a_dead_worker_hands_its_frames_back(kinematic):
         for got, want in zip(answers[0], expected, strict=True):
             np.testing.assert_array_equal(got, want)
         os.kill(worker._proc.pid, signal.SIGKILL)
-        worker._proc.join(timeout=30)
+        worker._proc.wait(timeout=30)
         worker.submit(job)
         answers, left = worker.collect()
         assert answers == {} and [j.k for j in left] == [0]
         assert worker.failure is not None and not worker.available
     finally:
         worker.close()
+
+
+def test_the_camera_pose_from_the_plant_is_the_sensors(kinematic):
+    """``HeadCamera.X_WC`` (the mount's plant pose times X_TC) equals what the sensor's
+    ``body_pose_in_world`` port computes through SceneGraph, bit for bit."""
+    _, emb, scene, _ = kinematic
+    emb.start_day(scene)
+    st, cam = emb.station, emb.camera
+    ih = st.fetch_indices("head")
+    poses = []
+    for pan, tilt in ((0.0, 0.0), (0.7, 0.3), (-1.1, -0.2)):
+        q = st.fetch_positions()
+        q[ih[0]], q[ih[1]] = pan, tilt
+        st.set_fetch_positions(q)
+        port = cam.sensor.body_pose_in_world_output_port().Eval(
+            cam.sensor.GetMyContextFromRoot(st.context))
+        mine = cam.X_WC(st).GetAsMatrix4()
+        np.testing.assert_array_equal(mine, port.GetAsMatrix4())
+        poses.append(mine)
+    assert not np.allclose(poses[0], poses[1])  # the control: the pose follows the head

@@ -187,12 +187,8 @@ class StationEmbodiment:
         self.station_scene = scene
 
     def _worker(self):
-        """The station's label worker, started at the first clip (None when off, and in
-        a daemonic process, which may not start one)."""
-        import multiprocessing
-
-        if (self._label_worker is None and self.perception.label_worker
-                and not multiprocessing.current_process().daemon):
+        """The station's label worker, started at the first clip (None when off)."""
+        if self._label_worker is None and self.perception.label_worker:
             from pact_drake.run.perception.label_worker import LabelWorker
 
             self._label_worker = LabelWorker(self.scenario, self.station_scene)

@@ -88,14 +88,13 @@ class HeadCamera:
     """The mounted sensor. Images come from the camera's render context, synced from the
     station's context before each one; the pose of the optical frame from the station's."""
 
-    def __init__(self, sensor: RgbdSensor, config: HeadCameraConfig, scene_graph) -> None:
+    def __init__(self, sensor: RgbdSensor, config: HeadCameraConfig, scene_graph,
+                 body) -> None:
         self.sensor = sensor
         self.config = config
         self.scene_graph = scene_graph
+        self.body = body  # the plant body it is mounted on (CAMERA_LINK)
         self._render: tuple | None = None  # (station context, render context)
-
-    def _ctx(self, station):
-        return self.sensor.GetMyContextFromRoot(station.context)
 
     def attached(self, station) -> bool:
         """True while the station's own context holds the renderer (each physics step
@@ -149,8 +148,10 @@ class HeadCamera:
         return np.array(img.data, copy=True).reshape(self.config.height, self.config.width)
 
     def X_WC(self, station) -> RigidTransform:
-        """The optical frame's pose in W now."""
-        return self.sensor.body_pose_in_world_output_port().Eval(self._ctx(station))
+        """The optical frame's pose in W now: the mount's pose from the plant times
+        :data:`X_TC`, which is what the sensor's ``body_pose_in_world`` port computes
+        from SceneGraph, without SceneGraph's pose update of every geometry."""
+        return station.plant.EvalBodyPoseInWorld(station.plant_context(), self.body) @ X_TC
 
     def label(self, station) -> np.ndarray:
         """(H, W) int label image now."""
@@ -225,7 +226,7 @@ def add_head_camera(builder, plant, scene_graph, animator, fetch,
                                   sensor.label_image_output_port(),
                                   sensor.body_pose_in_world_output_port()), strict=True):
         builder.ExportOutput(port, name)
-    return HeadCamera(sensor, cfg, scene_graph)
+    return HeadCamera(sensor, cfg, scene_graph, body)
 
 
 def png_bytes(rgb: np.ndarray) -> bytes:

@@ -1,10 +1,12 @@
 """Head-camera label images rendered in a second process.
 
 A label image costs about 10 ms in VTK's software rasteriser and holds the GIL, so a
-thread gains nothing. A :class:`LabelWorker` is a spawn process with its own copy of
-the episode's station (the same scenario and scene, the head camera, no logger). It
-renders each :class:`~pact_drake.sim.head_camera.FrameState` it is sent and answers
-with what a watch needs of the image: the keypoints seen and the objects visible
+thread gains nothing. A :class:`LabelWorker` is a fresh Python process, started with
+``python -c`` (it never re-imports the caller's main module, so a script without a
+``__main__`` guard is safe), with its own copy of the episode's station: the same
+scenario and scene, the head camera, no logger. It renders each
+:class:`~pact_drake.sim.head_camera.FrameState` it is sent and answers with what a
+watch needs of the image: the keypoints seen and the objects visible
 (:func:`visibility`, which the episode's process runs on its own renders too). The
 geometry, the poses and the renderer are the same, so the answer does not depend on
 which process rendered a frame, nor on when the worker became ready: the records are
@@ -19,9 +21,12 @@ process renders them, and every later frame, itself.
 from __future__ import annotations
 
 import logging
-import multiprocessing
+import socket
+import subprocess
+import sys
 import weakref
 from dataclasses import dataclass
+from multiprocessing.connection import Connection
 from typing import Any
 
 import numpy as np
@@ -83,9 +88,11 @@ def camera_station(scenario, scene: str, station_kwargs: dict[str, Any] | None =
     return station, camera
 
 
-def _serve(conn, scenario, scene: str) -> None:
-    """The worker's loop: build the station, say so, answer frames until told to stop."""
+def _serve(conn: Connection) -> None:
+    """The worker's loop: take the scenario and scene, build the station, say so, answer
+    frames until told to stop."""
     try:
+        scenario, scene = conn.recv()
         station, camera = camera_station(scenario, scene)
         conn.send(("ready", None))
         while True:
@@ -103,15 +110,21 @@ def _serve(conn, scenario, scene: str) -> None:
             pass
 
 
-def _shutdown(proc, conn) -> None:
+def main(fd: int) -> None:
+    """The worker process's entry: serve on the socket ``fd`` it inherited."""
+    _serve(Connection(fd))
+
+
+def _shutdown(proc: subprocess.Popen, conn: Connection) -> None:
     try:
         conn.send(None)
     except OSError:
         pass
-    proc.join(timeout=10)
-    if proc.is_alive():
-        proc.terminate()
-        proc.join(timeout=10)
+    try:
+        proc.wait(timeout=10)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+        proc.wait(timeout=10)
     conn.close()
 
 
@@ -119,12 +132,13 @@ class LabelWorker:
     """A label-rendering process for one station (see the module docstring)."""
 
     def __init__(self, scenario, scene: str) -> None:
-        ctx = multiprocessing.get_context("spawn")
-        self._conn, child = ctx.Pipe()
-        self._proc = ctx.Process(target=_serve, args=(child, scenario, scene), daemon=True,
-                                 name=f"pact-label-worker-{scene}")
-        self._proc.start()
-        child.close()
+        mine, theirs = socket.socketpair()
+        code = f"from {__name__} import main; main({theirs.fileno()})"
+        self._proc = subprocess.Popen([sys.executable, "-c", code], stdin=subprocess.DEVNULL,
+                                      pass_fds=(theirs.fileno(),))
+        theirs.close()
+        self._conn = Connection(mine.detach())
+        self._conn.send((scenario, scene))
         self.ready = False
         self.failure: str | None = None
         self._sent: dict[int, FrameJob] = {}
@@ -136,6 +150,11 @@ class LabelWorker:
         """True once the worker has built its station and while it works."""
         self._take_answers(block=False)
         return self.ready and self.failure is None
+
+    @property
+    def backlog(self) -> int:
+        """Frames sent and not answered yet."""
+        return len(self._sent)
 
     def submit(self, job: FrameJob) -> None:
         """Send a frame (call only while :attr:`available`)."""

@@ -32,6 +32,8 @@ from pact_drake.run.perception.pose_tracker import (
 )
 from pact_drake.world import MotionClip
 
+WORKER_BACKLOG = 2  # kinematic: frames a label worker may have waiting before one is rendered here
+
 
 @dataclass
 class Keyframe:
@@ -68,8 +70,9 @@ def watch_clip(station, camera, clip: MotionClip, config: PerceptionConfig, fide
     """Watch ``clip`` in ``station`` through ``camera`` (a HeadCamera). ``worker``: a
     :class:`~pact_drake.run.perception.label_worker.LabelWorker` for this station, which
     renders label images once it is ready: all of them while physics plays the clip
-    (they overlap the simulation), every other one in kinematic (two cores share them).
-    The result is the same with or without it."""
+    (they overlap the simulation); in kinematic, each one it can take without falling
+    behind (:data:`WORKER_BACKLOG`), the rest here. The result is the same with or
+    without it."""
     from pydrake.systems.framework import EventStatus
     from pydrake.trajectories import PiecewisePolynomial
 
@@ -99,7 +102,6 @@ def watch_clip(station, camera, clip: MotionClip, config: PerceptionConfig, fide
     render_s = [0.0, 0.0]
     every = max(1, int(config.label_every))
     seen: dict[int, tuple[np.ndarray, np.ndarray]] = {}  # rendered frame -> (kp, ov)
-    sent = [0]
 
     def render_here(job: FrameJob) -> None:
         t0, c0 = time.perf_counter(), time.process_time()
@@ -118,11 +120,9 @@ def watch_clip(station, camera, clip: MotionClip, config: PerceptionConfig, fide
         if k % every == 0:  # a rendered frame; those between keep its visibility
             job = FrameJob(k, camera.frame_state(st), out["R"][k].copy(), out["p"][k].copy(),
                            keypoints(pose[None])[0], labels)
-            remote = worker is not None and worker.available and (
-                fidelity == "physics" or 2 * sent[0] < k // every + 1)
-            if remote:
+            if worker is not None and worker.available and (
+                    fidelity == "physics" or worker.backlog < WORKER_BACKLOG):
                 worker.submit(job)
-                sent[0] += 1
             else:
                 render_here(job)
         if k in keys:
