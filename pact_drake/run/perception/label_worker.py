@@ -138,12 +138,15 @@ class LabelWorker:
                                       pass_fds=(theirs.fileno(),))
         theirs.close()
         self._conn = Connection(mine.detach())
-        self._conn.send((scenario, scene))
         self.ready = False
         self.failure: str | None = None
         self._sent: dict[int, FrameJob] = {}
         self._answers: dict[int, tuple[np.ndarray, np.ndarray]] = {}
         self._close = weakref.finalize(self, _shutdown, self._proc, self._conn)
+        try:
+            self._conn.send((scenario, scene))
+        except OSError as exc:
+            self._fail(f"start: {exc}")
 
     @property
     def available(self) -> bool:
