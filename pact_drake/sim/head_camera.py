@@ -108,25 +108,25 @@ class HeadCamera:
             context = self.scene_graph.GetMyMutableContextFromRoot(station.context)
             self.scene_graph.RemoveRenderer(context, RENDERER)
 
-    def _root(self, station):
-        """The render context's root (made on first use); the renderer detached."""
+    def _synced(self, station, time: float, q: np.ndarray, command: PersonCommand):
+        """The sensor's context in the render context (made on first use, the renderer
+        detached from the station's), set to this time, plant q and person command."""
         self.detach(station)
         if self._render is None or self._render[0] is not station.context:
             self._render = (station.context, station.diagram.CreateDefaultContext())
-        return self._render[1]
+        root = self._render[1]
+        root.SetTime(time)
+        station.plant.SetPositions(station.plant.GetMyMutableContextFromRoot(root), q)
+        animator = station.animator
+        animator.set_command(animator.GetMyMutableContextFromRoot(root), command)
+        return self.sensor.GetMyContextFromRoot(root)
 
     def render_context(self, station):
-        """The render context (made on first use), synced to the station's state now:
-        time, the plant's positions (Fetch, objects) and the person's command."""
-        root = self._root(station)
-        root.SetTime(station.context.get_time())
-        plant = station.plant
-        plant.SetPositions(plant.GetMyMutableContextFromRoot(root),
-                           plant.GetPositions(station.plant_context()))
-        animator = station.animator
-        animator.set_command(animator.GetMyMutableContextFromRoot(root),
-                             animator.command(station.animator_context()))
-        return self.sensor.GetMyContextFromRoot(root)
+        """The render context, synced to the station's state now: time, the plant's
+        positions (Fetch, objects) and the person's command."""
+        return self._synced(station, station.context.get_time(),
+                            station.plant.GetPositions(station.plant_context()),
+                            station.animator.command(station.animator_context()))
 
     def frame_state(self, station) -> FrameState:
         """What a label image depends on, now (see :class:`FrameState`)."""
@@ -137,15 +137,8 @@ class HeadCamera:
     def label_of(self, station, state: FrameState) -> np.ndarray:
         """(H, W) int label image of ``state`` (the station's own state is not read), the
         same image :meth:`label` renders when the station is in that state."""
-        root = self._root(station)
-        root.SetTime(state.time)
-        plant = station.plant
-        plant.SetPositions(plant.GetMyMutableContextFromRoot(root), state.q)
-        animator = station.animator
-        animator.set_command(animator.GetMyMutableContextFromRoot(root),
-                             PersonCommand(pose=np.array(state.person_pose, float)))
-        img = self.sensor.label_image_output_port().Eval(self.sensor.GetMyContextFromRoot(root))
-        return np.array(img.data, copy=True).reshape(self.config.height, self.config.width)
+        return self._label(self._synced(station, state.time, state.q,
+                                        PersonCommand(pose=np.array(state.person_pose, float))))
 
     def X_WC(self, station) -> RigidTransform:
         """The optical frame's pose in W now: the mount's pose from the plant times
@@ -155,7 +148,10 @@ class HeadCamera:
 
     def label(self, station) -> np.ndarray:
         """(H, W) int label image now."""
-        img = self.sensor.label_image_output_port().Eval(self.render_context(station))
+        return self._label(self.render_context(station))
+
+    def _label(self, sensor_context) -> np.ndarray:
+        img = self.sensor.label_image_output_port().Eval(sensor_context)
         return np.array(img.data, copy=True).reshape(self.config.height, self.config.width)
 
     def depth(self, station) -> np.ndarray:

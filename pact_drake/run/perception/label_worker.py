@@ -20,6 +20,7 @@ process renders them, and every later frame, itself.
 
 from __future__ import annotations
 
+import dataclasses
 import logging
 import socket
 import subprocess
@@ -30,8 +31,9 @@ from multiprocessing.connection import Connection
 from typing import Any
 
 import numpy as np
+from pydrake.math import RigidTransform, RotationMatrix
 
-from pact_drake.sim.head_camera import PERSON_LABEL, FrameState
+from pact_drake.sim.head_camera import PERSON_LABEL, FrameState, add_head_camera
 
 log = logging.getLogger(__name__)
 
@@ -53,8 +55,6 @@ class FrameJob:
 
 def visibility(camera, label: np.ndarray, job: FrameJob) -> tuple[np.ndarray, np.ndarray]:
     """(keypoints seen, objects visible) in ``label``, the image of ``job``'s frame."""
-    from pydrake.math import RigidTransform, RotationMatrix
-
     X_WC = RigidTransform(RotationMatrix(job.R_WC), job.p_WC)
     kp = camera.seen(label, X_WC, job.keypoints, np.full(len(job.keypoints), PERSON_LABEL))
     seen = camera.visible_labels(label)
@@ -65,10 +65,7 @@ def camera_station(scenario, scene: str, station_kwargs: dict[str, Any] | None =
     """The assistance station of ``scenario`` in ``scene`` with its head camera mounted;
     returns (station, camera). ``station_kwargs`` go to the station's builder (the
     episode logger's hooks)."""
-    import dataclasses
-
     from pact_drake.sim.execution import build_assistance_station
-    from pact_drake.sim.head_camera import add_head_camera
 
     scenario = dataclasses.replace(
         scenario, station=dataclasses.replace(scenario.station, scene=scene))
