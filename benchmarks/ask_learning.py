@@ -10,6 +10,7 @@ sweep for the learned methods instead (U and budget-bound day fraction).
     .venv/bin/python benchmarks/ask_learning.py [--seeds 0 1 2 3 4]
         [--methods No-Ask ASK-RL ...] [--types 1 2] [--settings ...] [--days N]
         [--budget 4] [--budgets 2 4 8 12 24] [--workers 1] [--out /tmp/ask_learning]
+        [--set human.habits=0.5]   (any scenario override, for every run)
 
 Decision latency and day-end training time are measured by benchmarks/reasoning.py.
 """
@@ -79,7 +80,8 @@ def run_stats(data: RunData, budget: int) -> dict:
 
 def run_all(args, methods, budget: int, out: Path) -> dict:
     specs = plan_protocol(methods, args.settings, args.types, args.seeds, fidelity="none",
-                          days=args.days, overrides=[f"episode.ask_budget={budget}"])
+                          days=args.days,
+                          overrides=[f"episode.ask_budget={budget}", *args.overrides])
     outcomes = run_specs(specs, out, workers=args.workers)
     cells: dict = defaultdict(list)
     for o in outcomes:
@@ -208,6 +210,8 @@ def main() -> int:
                     help="run the ask_budget sweep for the learned methods instead")
     ap.add_argument("--workers", type=int, default=1)
     ap.add_argument("--out", type=Path, default=Path("/tmp/ask_learning"))
+    ap.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
+                    help="scenario override for every run, e.g. human.habits=0.5 (repeatable)")
     args = ap.parse_args()
     if args.out.exists():
         shutil.rmtree(args.out)

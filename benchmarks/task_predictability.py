@@ -21,6 +21,7 @@ A robot's passive task accuracy stays below them; where they are low, the
 task-level ask stays needed and a rational policy keeps spending its budget.
 
     .venv/bin/python benchmarks/task_predictability.py [--seeds 0 1 2] [--out DIR]
+        [--set human.habits=0.5]   (a person with habits: human/habits.py)
     .venv/bin/python benchmarks/task_predictability.py --records RUN/records.jsonl ...
 """
 
@@ -105,13 +106,16 @@ def main() -> int:
     ap.add_argument("--settings", nargs="+", default=list(SETTING_NAMES))
     ap.add_argument("--workers", type=int, default=1)
     ap.add_argument("--out", type=Path, default=Path("/tmp/task_predictability"))
+    ap.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
+                    help="scenario override for every run, e.g. human.habits=0.5 (repeatable)")
     args = ap.parse_args()
     if args.records:
         runs = [p.parent if p.name == "records.jsonl" else p for p in args.records]
     else:
         if args.out.exists():
             shutil.rmtree(args.out)
-        specs = plan_protocol(["No-Ask"], args.settings, args.types, args.seeds, fidelity="none")
+        specs = plan_protocol(["No-Ask"], args.settings, args.types, args.seeds, fidelity="none",
+                              overrides=args.overrides)
         runs = [Path(o.run_dir) for o in run_specs(specs, args.out, workers=args.workers)
                 if not o.error]
     substitutable = frozenset(load_vocabulary().substitutable_categories)

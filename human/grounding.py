@@ -25,6 +25,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 
 import numpy as np
+from pact_drake.human.habits import UsualWay
 from pact_drake.human.vocabulary import (
     UNREACHABLE_RECEPTACLE_KINDS,
     ActivitySlot,
@@ -181,20 +182,30 @@ def scene_memory_texts(catalog: SceneCatalog) -> list[str]:
 
 
 def _slot_sequences(
-    n_options: int, n_tasks: int, min_slots: int, rng: np.random.Generator, limit: int = 24
+    n_options: int, n_tasks: int, min_slots: int, rng: np.random.Generator, limit: int = 24,
+    habit: UsualWay | None = None, slot_ids: list[int] | None = None,
 ) -> list[list[int]]:
     """Candidate slot sequences (template order kept), the preferred first.
 
     First the subsets of ``n_tasks`` distinct slots in random order; for Type 2
     then smaller subsets (down to ``min_slots``) padded with repeated slots.
+    With ``habit`` the order and padding are the usual way's, keyed by the
+    template indices ``slot_ids`` of the options.
     """
+    ids = slot_ids if slot_ids is not None else list(range(n_options))
     seqs: list[list[int]] = []
     for size in range(min(n_tasks, n_options), min_slots - 1, -1):
         combos = [list(c) for c in itertools.combinations(range(n_options), size)]
-        for k in rng.permutation(len(combos)).tolist():
+        if habit is None:
+            order = rng.permutation(len(combos)).tolist()
+        else:
+            keys = [habit.uniform("slots", *(ids[i] for i in c)) for c in combos]
+            order = np.argsort(keys, kind="stable").tolist()
+        for k in order:
             seq = combos[k]
             if size < n_tasks:
-                seq = sorted(seq + rng.choice(seq, size=n_tasks - size).tolist())
+                pad = rng if habit is None else habit.generator("pad", *(ids[i] for i in seq))
+                seq = sorted(seq + pad.choice(seq, size=n_tasks - size).tolist())
             seqs.append(seq)
             if len(seqs) >= limit:
                 return seqs
@@ -208,6 +219,7 @@ def ground(
     rng: np.random.Generator,
     prefs: GroundingPrefs = GroundingPrefs(),
     avoid: Mapping[str, float] | None = None,
+    habit: UsualWay | None = None,
 ) -> tuple[Task, ...] | None:
     """Ground ``spec`` as a Type 1 (3 tasks) or Type 2 (5 tasks) need, or None.
 
@@ -216,15 +228,22 @@ def ground(
     receptacle) pair is drawn by preference weight, with backtracking so that
     the objects stay distinct. ``avoid`` maps object ids to a penalty in 0..1
     (objects the person just handled): an object's weight is multiplied by
-    ``1 - penalty``.
+    ``1 - penalty``. ``habit`` (:class:`human.habits.UsualWay`), when given,
+    makes every choice the person's usual one instead of a draw from ``rng``.
     """
     type1 = collaboration == CollaborationType.PICK_PLACE
     slots = spec.type1 if type1 else spec.type2
     n_tasks = TYPE1_TASKS if type1 else TYPE2_TASKS
     avoid = avoid or {}
-    widen = rng.random(len(slots)) < prefs.substitute_prob
-    options = [(s, index.pairs(s, bool(w))) for s, w in zip(slots, widen, strict=True)]
-    options = [(s, p) for s, p in options if p]
+    if habit is None:
+        draws = rng.random(len(slots))
+    else:
+        draws = np.array([habit.uniform("widen", k) for k in range(len(slots))])
+    widen = draws < prefs.substitute_prob
+    offered = [(k, s, index.pairs(s, bool(w))) for k, (s, w) in enumerate(zip(slots, widen,
+                                                                            strict=True))]
+    slot_ids = [k for k, _s, p in offered if p]
+    options = [(s, p) for _k, s, p in offered if p]
     min_slots = n_tasks if type1 else TYPE2_MIN_SLOTS
     if len(options) < min_slots:
         return None
@@ -238,8 +257,12 @@ def ground(
 
     # a random preference order of every slot's pairs (Gumbel-top-k = weighted sampling)
     orders = []
-    for _slot, pairs in options:
-        keys = np.log([weight(o, r) for o, r in pairs]) + rng.gumbel(size=len(pairs))
+    for k, (_slot, pairs) in zip(slot_ids, options, strict=True):
+        if habit is None:
+            noise = rng.gumbel(size=len(pairs))
+        else:
+            noise = np.array([habit.pair_noise(k, o, r) for o, r in pairs])
+        keys = np.log([weight(o, r) for o, r in pairs]) + noise
         orders.append([pairs[k] for k in np.argsort(-keys, kind="stable")])
 
     def search(seq: list[int], used: set[str]) -> list[tuple[SceneObject, Receptacle]] | None:
@@ -253,7 +276,8 @@ def ground(
                 return [(o, r), *rest]
         return None
 
-    for seq in _slot_sequences(len(options), n_tasks, min_slots, rng):
+    for seq in _slot_sequences(len(options), n_tasks, min_slots, rng, habit=habit,
+                               slot_ids=slot_ids):
         chosen = search(seq, set())
         if chosen is not None:
             return tuple(

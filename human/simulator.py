@@ -32,15 +32,20 @@ scripts/person_traits.py); ``off_routine`` and the routine variation
 admits) sets person identification from the task objects (paper 0.83), calibrated
 in step 5 of scripts/calibrate_person.py (benchmarks/human_validity.py;
 docs/person_calibration.md). ``object_preference`` weighs the profile's
-preferred objects and places in grounding.
+preferred objects and places in grounding. ``habit_strength`` is the chance that
+a step's need is done the person's usual way for its intent
+(:mod:`human.habits`: the same slots, substitutes and objects each habitual
+time, where the scene still offers them); the other steps are drawn afresh.
 
 Answers (:meth:`SimulatedHuman.answer`) follow the paper's model by default, or
 :mod:`human.answers`' conversational model with patience (``answers=``).
 
 Every random draw comes from ``numpy.random.default_rng([seed, person, day, hour])``
 (``[seed, person, day, 1000]`` for the day's noise and routine-following draws,
-``[.., 1001]`` for its plan): the same seed and the same scene states give the
-same days, bit for bit, and a re-generated hour gives the same need.
+``[.., 1001]`` for its plan, ``[.., day, hour, 2000]`` for whether the step is
+habitual; the usual way hashes its own keys, :mod:`human.habits`): the same seed
+and the same scene states give the same days, bit for bit, and a re-generated
+hour gives the same need.
 """
 
 from __future__ import annotations
@@ -66,6 +71,7 @@ from pact_drake.human.grounding import (
     memory_text,
     scene_memory_texts,
 )
+from pact_drake.human.habits import UsualWay
 from pact_drake.human.memory import Memory, MemoryConfig
 from pact_drake.human.profiles import Profile
 from pact_drake.human.routine import (
@@ -124,6 +130,7 @@ class HumanConfig:
     object_avoid: float = 0.8  # avoid weight for objects in retrieved tasks
     substitute_prob: float = 0.3  # a slot admits same-category substitutes (calibration step 5)
     object_preference: float = 0.25  # weight of the profile's preferred objects and places
+    habit_strength: float = 0.0  # chance a need is grounded the person's usual way (habits)
     memory: MemoryConfig = field(default_factory=MemoryConfig)
     routine: RoutineConfig = field(default_factory=RoutineConfig)
 
@@ -268,7 +275,9 @@ class SimulatedHuman:
             w: routine_skeleton(p, self.vocab, self.config) for w, p in self._day_profiles.items()
         }
         self.skeleton = self.skeletons[False]  # the weekday skeleton
-        self._habits = set(self.skeletons[False].values()) | set(self.skeletons[True].values())
+        self._routine_intents = set(self.skeletons[False].values()) | set(
+            self.skeletons[True].values()
+        )
         self._plans: dict[int, dict[int, Slot]] = {}
         self._ids = self.vocab.ids
         self._index = {i: k for k, i in enumerate(self._ids)}
@@ -364,6 +373,9 @@ class SimulatedHuman:
             self._embedded_scenes.add(catalog.name)
         index = SceneIndex(catalog)
         rng = self._rng(day, hour)
+        usual = self.config.habit_strength > 0 and (
+            self._rng(day, hour, 2000).random() < self.config.habit_strength
+        )
         done = self.done_today(day, hour)
         _, follow = self._day_draws(day)
         logits = self.intent_logits(day, hour)
@@ -397,7 +409,8 @@ class SimulatedHuman:
                 k = int(rng.choice(len(p), p=p))
             spec = self.vocab.intents[k]
             avoid = self._avoid(spec, day, hour)
-            tasks = ground(spec, collaboration, index, rng, self._prefs, avoid)
+            habit = self._usual_way(spec, collaboration) if usual else None
+            tasks = ground(spec, collaboration, index, rng, self._prefs, avoid, habit)
             if tasks is not None:
                 need = Need(Intent(spec.id, spec.text), tasks, collaboration)
                 self._remember(day, hour, need)
@@ -407,6 +420,10 @@ class SimulatedHuman:
             f"scene '{catalog.name}': no intent of the vocabulary can be grounded for "
             f"{collaboration.name} at day {day} hour {hour}"
         )
+
+    def _usual_way(self, spec: IntentSpec, collaboration: CollaborationType) -> UsualWay:
+        """The person's usual way of doing ``spec`` (human.habits; kinds carry across scenes)."""
+        return UsualWay(self.seed, self.profile.id, spec.id, int(collaboration))
 
     def _planned_choice(
         self,
@@ -422,7 +439,8 @@ class SimulatedHuman:
         if slot.source == ONE_OFF:  # something the person does not usually do
             pool = [
                 k for k, i in enumerate(self._ids)
-                if available[k] and i not in self._habits and i not in self.profile.disliked
+                if available[k] and i not in self._routine_intents
+                and i not in self.profile.disliked
             ]  # fmt: skip
             return int(pool[rng.integers(len(pool))]) if pool else None
         k = self._index[slot.intent]

@@ -178,9 +178,14 @@ class PersonConfig:
         answers: ``paper`` (an intent question reveals the intent, a task question the
             remaining tasks) or ``conversational`` (answers follow the question; an
             impatient person answers briefly or declines; see human/answers.py).
+        habits: the chance (0..1) that a step's need is done the person's usual way for
+            its intent in this scene: the same tasks and objects as every habitual time
+            (``HumanConfig.habit_strength``, human/simulator.py). None: the simulator's
+            default.
     """
 
     answers: str = "paper"
+    habits: float | None = None
 
 
 @dataclass
@@ -486,6 +491,8 @@ def validate_ranges(scenario: Scenario, source: str = "scenario") -> Scenario:
     _check_choice(source, "episode.collaboration", ep.collaboration, (1, 2))
     _check_choice(source, "episode.fidelity", ep.fidelity, FIDELITIES)
     _check_choice(source, "human.answers", scenario.human.answers, ANSWER_MODELS)
+    if scenario.human.habits is not None:
+        _check_range(source, "human.habits", scenario.human.habits, 0, 1)
     _check_range(source, "episode.ask_budget", ep.ask_budget, 0)
     _check_range(source, "episode.c_ask", ep.c_ask, 0)
     _check_range(source, "episode.c_err", ep.c_err, 0)

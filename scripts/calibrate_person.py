@@ -52,6 +52,7 @@ Procedure (deterministic; every number is reproducible from the seeds):
     .venv/bin/python scripts/calibrate_person.py --skip-grid      # sensitivity at the defaults
     .venv/bin/python scripts/calibrate_person.py --ceiling        # how far mismatched can go
     .venv/bin/python scripts/calibrate_person.py --task-id --workers 2   # step 5 (task id)
+    .venv/bin/python scripts/calibrate_person.py --habits --workers 2    # step 6 (habits)
 
 4. *Ceiling* (``--ceiling``): how negative the mismatched figure can be at all.
    (a) Analytically, from the ten profiles alone: the most negative mismatched
@@ -109,6 +110,16 @@ Procedure (deterministic; every number is reproducible from the seeds):
    0.883, above the per-seed bound 0.88. The profiles' preferred objects
    (``object_preference``, 0 / 0.1 / 0.25 / 0.5) move it by noise only:
    0.867 / 0.877 / 0.860 / 0.897, other six figures unchanged.
+
+6. *Habit frontier* (``--habits``; sensitivity, nothing chosen): a person with
+   habits does an intent their usual way with probability ``habit_strength``
+   (human/habits.py), which makes their needs learnable from history and their
+   days' objects more their own. For each habit strength of ``HABIT_GRID`` the
+   ``substitute_prob`` of ``SUBSTITUTE_GRID`` that step 5's rule would choose is
+   reported, with its task id (full protocol, ``--id-seeds``). The paper has no
+   figure for habits, so the default stays 0; the frontier says how habitual a
+   person can be made while person id from tasks stays on the paper's 0.830
+   (``human.habits`` in a scenario; docs/person_calibration.md has the table).
 
 The chosen values are then written by hand into :class:`human.simulator.HumanConfig`
 and ``scripts.person_traits.SHIPPED_RHO`` (the script prints them; ``python -m
@@ -286,6 +297,33 @@ def task_id_search(config: HumanConfig, names: list[str], seeds: list[int], work
         elif n == 0:
             print("  no value keeps the other six figures in bound; nothing chosen")
     return chosen
+
+
+HABIT_GRID = (0.0, 0.25, 0.5, 0.75, 1.0)
+SUBSTITUTE_GRID = (0.3, 0.5, 0.75, 1.0)
+
+
+def habit_frontier(config: HumanConfig, seeds: list[int], workers: int) -> None:
+    """Step 6: for each habit strength, step 5's choice of substitute_prob and its task id."""
+    pairs = [(h, v) for h in HABIT_GRID for v in SUBSTITUTE_GRID]
+    configs = [dataclasses.replace(config, habit_strength=h, substitute_prob=v) for h, v in pairs]
+    runs = dict(zip(pairs, evaluate_many(configs, seeds, workers), strict=True))
+    print(f"\n6. habit frontier on seeds {seeds} (full protocol), mean over seeds:")
+    print(f"{'habit':>6s}  " + "  ".join(f"id tasks @{v:<5g}" for v in SUBSTITUTE_GRID)
+          + "   chosen substitute_prob  id tasks  s.e.   others hold")  # fmt: skip
+    for h in HABIT_GRID:
+        rows = []
+        for v in SUBSTITUTE_GRID:
+            figs = runs[(h, v)]
+            ids = np.array([f[TASK_ID] for f in figs])
+            others = all(abs(f[k] - p) <= BOUND[k] for f in figs for k, p in PAPER.items()
+                         if k != TASK_ID)  # fmt: skip
+            se = float(ids.std(ddof=1) / np.sqrt(len(ids))) if len(ids) > 1 else float("nan")
+            rows.append((v, float(ids.mean()), se, others))
+        ok = [r for r in rows if r[3]] or rows
+        v, mean, se, others = min(ok, key=lambda r: (abs(r[1] - PAPER[TASK_ID]), r[0]))
+        print(f"{h:6.2f}  " + "  ".join(f"{r[1]:14.3f}" for r in rows)
+              + f"   {v:22g}  {mean:8.3f}  {se:5.3f}  {'yes' if others else 'no'}", flush=True)
 
 
 def _get(config: HumanConfig, name: str) -> float:
@@ -486,7 +524,9 @@ def main() -> None:
     parser.add_argument("--id-seeds", default="10-14", help="seeds of step 5 (a range or a list)")
     parser.add_argument("--id-values", default=None,
                         help="comma-separated values instead of step 5's grid")
-    parser.add_argument("--workers", type=int, default=1, help="processes for step 5")
+    parser.add_argument("--habits", action="store_true",
+                        help="only step 6 (the habit frontier, on --id-seeds)")
+    parser.add_argument("--workers", type=int, default=1, help="processes for steps 5 and 6")
     args = parser.parse_args()
     seeds = [int(s) for s in args.cal_seeds.split(",")]
     config = HumanConfig()
@@ -498,6 +538,9 @@ def main() -> None:
         values = None if args.id_values is None else tuple(map(float, args.id_values.split(",")))
         config = task_id_search(config, args.task_id.split(","), id_seeds, args.workers, values)
         print(f"chosen: {_params(config)}")
+        return
+    if args.habits:
+        habit_frontier(config, _seeds(args.id_seeds), args.workers)
         return
     if args.population:
         grid_seeds = [int(s) for s in args.grid_seeds.split(",")]

@@ -96,6 +96,7 @@ BAD = [
     (["--set", "episode.feedback=weekly"], ("episode.feedback", "end_of_day", "each_step")),
     (["--set", "episode.c_ask_task=-1"], ("episode.c_ask_task", ">= 0")),
     (["--set", "human.answers=telepathic"], ("human.answers", "paper", "conversational")),
+    (["--set", "human.habits=1.5"], ("human.habits", "0..1")),
 ]
 
 

@@ -188,11 +188,14 @@ class Episode:
 
     def human(self, person: str):
         if person not in self.humans:
-            from pact_drake.human.simulator import SimulatedHuman
+            from pact_drake.human.simulator import HumanConfig, SimulatedHuman
             from pact_drake.run.validate import load_person
 
             profile = load_person(person)  # a profile id or a profile file
+            habits = self.scenario.human.habits
+            config = None if habits is None else HumanConfig(habit_strength=float(habits))
             self.humans[person] = SimulatedHuman(profile, derive_seed(self.seed, "human", person),
+                                                 config=config,
                                                  answers=self.scenario.human.answers)
             self.labels[person] = str(getattr(profile, "name", person))
         return self.humans[person]
