@@ -179,9 +179,9 @@ class PersonConfig:
             remaining tasks) or ``conversational`` (answers follow the question; an
             impatient person answers briefly or declines; see human/answers.py).
         habits: the chance (0..1) that a step's need is done the person's usual way for
-            its intent in this scene: the same tasks and objects as every habitual time
-            (``HumanConfig.habit_strength``, human/simulator.py). None: the simulator's
-            default.
+            its intent: the same kinds of tasks, objects and places every habitual time,
+            as far as the scene has them (``HumanConfig.habit_strength``, human/habits.py).
+            None: the simulator's default (0, the person validated against the paper).
     """
 
     answers: str = "paper"

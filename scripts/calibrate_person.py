@@ -308,7 +308,8 @@ def habit_frontier(config: HumanConfig, seeds: list[int], workers: int) -> None:
     pairs = [(h, v) for h in HABIT_GRID for v in SUBSTITUTE_GRID]
     configs = [dataclasses.replace(config, habit_strength=h, substitute_prob=v) for h, v in pairs]
     runs = dict(zip(pairs, evaluate_many(configs, seeds, workers), strict=True))
-    print(f"\n6. habit frontier on seeds {seeds} (full protocol), mean over seeds:")
+    print(f"\n6. habit frontier on seeds {seeds} (full protocol), mean over seeds "
+          "(*: another figure misses its bound on some seed):")
     print(f"{'habit':>6s}  " + "  ".join(f"id tasks @{v:<5g}" for v in SUBSTITUTE_GRID)
           + "   chosen substitute_prob  id tasks  s.e.   others hold")  # fmt: skip
     for h in HABIT_GRID:
@@ -322,7 +323,7 @@ def habit_frontier(config: HumanConfig, seeds: list[int], workers: int) -> None:
             rows.append((v, float(ids.mean()), se, others))
         ok = [r for r in rows if r[3]] or rows
         v, mean, se, others = min(ok, key=lambda r: (abs(r[1] - PAPER[TASK_ID]), r[0]))
-        print(f"{h:6.2f}  " + "  ".join(f"{r[1]:14.3f}" for r in rows)
+        print(f"{h:6.2f}  " + "  ".join(f"{r[1]:13.3f}{' ' if r[3] else '*'}" for r in rows)
               + f"   {v:22g}  {mean:8.3f}  {se:5.3f}  {'yes' if others else 'no'}", flush=True)
 
 
