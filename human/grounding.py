@@ -240,10 +240,9 @@ def ground(
     else:
         draws = np.array([habit.uniform("widen", k) for k in range(len(slots))])
     widen = draws < prefs.substitute_prob
-    offered = [(k, s, index.pairs(s, bool(w))) for k, (s, w) in enumerate(zip(slots, widen,
-                                                                            strict=True))]
-    slot_ids = [k for k, _s, p in offered if p]
-    options = [(s, p) for _k, s, p in offered if p]
+    offered = [index.pairs(s, bool(w)) for s, w in zip(slots, widen, strict=True)]
+    slot_ids = [k for k, pairs in enumerate(offered) if pairs]  # template index of each option
+    options = [(slots[k], offered[k]) for k in slot_ids]
     min_slots = n_tasks if type1 else TYPE2_MIN_SLOTS
     if len(options) < min_slots:
         return None

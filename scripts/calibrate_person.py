@@ -254,6 +254,16 @@ def evaluate_many(configs: list[HumanConfig], seeds: list[int], workers: int) ->
     return [flat[k * len(seeds) : (k + 1) * len(seeds)] for k in range(len(configs))]
 
 
+def task_id_row(figs: list[dict[str, float]]) -> tuple[np.ndarray, float, bool]:
+    """One grid value's task id per seed, its standard error over seeds, and whether the
+    other six figures hold their bounds on every seed."""
+    ids = np.array([f[TASK_ID] for f in figs])
+    others = all(abs(f[k] - p) <= BOUND[k] for f in figs for k, p in PAPER.items()
+                 if k != TASK_ID)  # fmt: skip
+    se = float(ids.std(ddof=1) / np.sqrt(len(ids))) if len(ids) > 1 else float("nan")
+    return ids, se, others
+
+
 def task_id_search(config: HumanConfig, names: list[str], seeds: list[int], workers: int,
                    values: tuple[float, ...] | None = None) -> HumanConfig:  # fmt: skip
     """Step 5: task identifiability, one object-choice parameter at a time.
@@ -277,10 +287,7 @@ def task_id_search(config: HumanConfig, names: list[str], seeds: list[int], work
             + "  others hold   id tasks per seed")  # fmt: skip
         rows = []
         for v, figs in zip(grid, runs, strict=True):
-            ids = np.array([f[TASK_ID] for f in figs])
-            others = all(abs(f[k] - p) <= BOUND[k] for f in figs for k, p in PAPER.items()
-                         if k != TASK_ID)  # fmt: skip
-            se = float(ids.std(ddof=1) / np.sqrt(len(ids))) if len(ids) > 1 else float("nan")
+            ids, se, others = task_id_row(figs)
             rows.append((v, float(ids.mean()), others))
             print(f"{v:6.3f}  {ids.mean():8.3f} {se:6.3f}  " + "  ".join(
                 f"{np.mean([f[k] for f in figs]):13.3f}" for k in SHOWN if k != TASK_ID
@@ -315,11 +322,7 @@ def habit_frontier(config: HumanConfig, seeds: list[int], workers: int) -> None:
     for h in HABIT_GRID:
         rows = []
         for v in SUBSTITUTE_GRID:
-            figs = runs[(h, v)]
-            ids = np.array([f[TASK_ID] for f in figs])
-            others = all(abs(f[k] - p) <= BOUND[k] for f in figs for k, p in PAPER.items()
-                         if k != TASK_ID)  # fmt: skip
-            se = float(ids.std(ddof=1) / np.sqrt(len(ids))) if len(ids) > 1 else float("nan")
+            ids, se, others = task_id_row(runs[(h, v)])
             rows.append((v, float(ids.mean()), se, others))
         ok = [r for r in rows if r[3]] or rows
         v, mean, se, others = min(ok, key=lambda r: (abs(r[1] - PAPER[TASK_ID]), r[0]))
