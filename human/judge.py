@@ -44,6 +44,8 @@ ASK-SFT/L2D labels): ``intent_ask_needed`` iff the intents kept *before*
 asking contain no matching (judge-approved) intent. ``task_ask_needed`` iff
 the tasks kept before asking are empty or one of them is not correct under
 the verdicts above (predicate and object alignment; coverage is not needed).
+``assistance_before_task_ask`` is the A_t of the tasks kept before asking
+(coverage needed): ASK-RL's task label (``reasoning.ask_policy.question_needed``).
 ``intent_candidate_labels[i]`` iff candidate i matches the true intent;
 ``task_candidate_labels[j]`` iff candidate j matches some remaining true task
 (each candidate on its own, not one-to-one).
@@ -201,7 +203,7 @@ def judge(
         isinstance(s.candidate, Task) and serves_remaining(s.candidate, need, catalog, vocab)
         for s in task_candidates
     )
-    kept_correct, _ = task_verdicts(kept_tasks_before_ask, need, catalog, vocab)
+    kept_correct, kept_recall = task_verdicts(kept_tasks_before_ask, need, catalog, vocab)
     return Feedback(
         intent_correct=intent_correct,
         task_correct=task_correct,
@@ -213,4 +215,6 @@ def judge(
         task_ask_needed=not (kept_tasks_before_ask and all(kept_correct)),
         intent_candidate_labels=intent_labels,
         task_candidate_labels=task_labels,
+        assistance_before_task_ask=float(bool(kept_tasks_before_ask) and all(kept_correct)
+                                         and all(kept_recall)),
     )

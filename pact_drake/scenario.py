@@ -124,7 +124,9 @@ class EpisodeConfig:
             drives with an empty, still arm stepped kinematically; opt-in, faster),
             ``kinematic`` (the same plans, no contact) or ``none`` (nothing
             executed, no Drake).
-        ask_budget: questions allowed per day.
+        ask_budget: questions allowed per day (20: the smallest of the swept budgets on
+            which the best learned policy runs out on fewer than 20% of days, so
+            the policy, not the budget, decides how often it asks; docs/metrics.md).
         c_ask: cost of asking one question.
         c_err: cost of an error.
         first_hour: clock hour of the first step.
@@ -152,7 +154,7 @@ class EpisodeConfig:
     person: str = "person_01"
     method: str = "ASK-RL"
     fidelity: str = "physics"
-    ask_budget: int = 4
+    ask_budget: int = 20
     c_ask: float = 0.3
     c_err: float = 1.0
     first_hour: int = 9

@@ -406,6 +406,8 @@ class Feedback:
     task_ask_needed: bool
     intent_candidate_labels: tuple[bool, ...] = ()
     task_candidate_labels: tuple[bool, ...] = ()
+    # A_t the tasks kept before the task question would have scored (= A_t if none asked)
+    assistance_before_task_ask: float = 0.0
 
 
 @dataclass(frozen=True)

@@ -12,7 +12,7 @@ from abc import ABC, abstractmethod
 from dataclasses import dataclass, field
 from typing import Any
 
-from pact_drake.world import Observation, Scored
+from pact_drake.world import Feedback, Observation, Scored, Stage
 
 
 @dataclass(frozen=True)
@@ -69,6 +69,10 @@ class AskPolicy(ABC):
     # Whether the robot asks, budget permitting, when its feasibility check finds an
     # inferred goal it cannot do (``AskContext.infeasible``) and the policy would not.
     heeds_feasibility: bool = True
+    # Which ``needed`` labels the policy learns from (:func:`question_needed`): ``"judge"``,
+    # the judge's ask labels (the paper's ASK-SFT/L2D labels), or ``"assistance"``,
+    # whether a question could change A_t.
+    ask_labels: str = "judge"
 
     @abstractmethod
     def decide(self, ctx: AskContext) -> AskDecision:
@@ -88,6 +92,27 @@ class AskPolicy(ABC):
 
     def load_state_dict(self, state: dict[str, Any]) -> None:  # noqa: B027 - optional hook
         """Restore :meth:`state_dict`; stateless policies have nothing to restore."""
+
+
+ASK_LABEL_RULES = ("judge", "assistance")
+
+
+def question_needed(rule: str, stage: str, feedback: Feedback, task_asked: bool) -> bool:
+    """The ``needed`` label of one stage's ask decision under an :attr:`AskPolicy.ask_labels`
+    rule. ``judge``: ``feedback.intent_ask_needed`` / ``task_ask_needed``. ``assistance``:
+    whether a question could change A_t. Intent: the kept intents were wrong, unless a task
+    question followed (``task_asked``) and its answer set A_t to 1. Task: the tasks kept
+    before asking would not have scored A_t = 1 (``assistance_before_task_ask``), so a
+    right but incomplete set needs the question too."""
+    if rule not in ASK_LABEL_RULES:
+        raise ValueError(f"unknown ask_labels rule {rule!r} (one of {', '.join(ASK_LABEL_RULES)})")
+    if stage == Stage.INTENT:
+        if rule == "assistance" and task_asked and feedback.assistance_score >= 1.0:
+            return False
+        return bool(feedback.intent_ask_needed)
+    if rule == "assistance":
+        return feedback.assistance_before_task_ask < 1.0
+    return bool(feedback.task_ask_needed)
 
 
 class Budget:

@@ -51,7 +51,7 @@ from pact_drake.world import (
 )
 
 from .acting import pi_act
-from .ask_policy import AskContext, AskDecision, AskPolicy, Budget, RobotState
+from .ask_policy import AskContext, AskDecision, AskPolicy, Budget, RobotState, question_needed
 from .checkpoint import (
     HISTORY_FILE,
     CheckpointError,
@@ -422,9 +422,11 @@ class Robot:
         self._learn_knowledge(step, feedback, judged, t_labels)
         if "intent_ctx" in w:
             self.intent_policy.record(w["intent_ctx"], w["intent_dec"], i_stage.asked,
-                                      bool(feedback.intent_ask_needed))
+                                      question_needed(self.intent_policy.ask_labels,
+                                                      Stage.INTENT, feedback, t_stage.asked))
         self.task_policy.record(w["task_ctx"], w["task_dec"], t_stage.asked,
-                                bool(feedback.task_ask_needed))
+                                question_needed(self.task_policy.ask_labels, Stage.TASK,
+                                                feedback, t_stage.asked))
         # calibration labels for policies that use them (ASK-Conformal)
         for key, policy, labels in (
             ("intent_ctx", self.intent_policy, feedback.intent_candidate_labels),

@@ -96,6 +96,18 @@ def test_task_label_wants_correct_kept_tasks_not_coverage():
     assert fb.task_ask_needed and fb.assistance_score == 0.0
 
 
+def test_assistance_before_the_task_question_is_the_kept_sets_a_t():
+    # the right but incomplete kept set: the judge's label passes it, its A_t is 0
+    fb = run([BREAKFAST], REMAINING, kept_tasks=[REMAINING[0]])
+    assert fb.assistance_score == 1.0 and not fb.task_ask_needed
+    assert fb.assistance_before_task_ask == 0.0
+    fb = run([BREAKFAST], REMAINING)  # kept = final, all right and covering
+    assert fb.assistance_before_task_ask == 1.0 == fb.assistance_score
+    fb = run([BREAKFAST], REMAINING, kept_tasks=[*REMAINING, pp("book_1", "table")])
+    assert fb.assistance_before_task_ask == 0.0 and fb.task_ask_needed
+    assert run([BREAKFAST], REMAINING, kept_tasks=[]).assistance_before_task_ask == 0.0
+
+
 def test_receptacle_rule_same_kind_same_room():
     true = pp("mug_1", "counter_b")
     ct = CollaborationType.PICK_PLACE

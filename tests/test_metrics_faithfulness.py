@@ -24,6 +24,7 @@ from pact_drake.reasoning.policies.oracle_ask import StepOptions, plan_day
 
 from pact_drake.run.episode import run_episode
 from pact_drake.run.protocol import plan_protocol
+from pact_drake.scenario import load_scenario
 
 ASKING = ("No-Ask", "ASK-RL", "ASK-SFT", "ASK-L2D", "ASK-Conformal")
 METHODS = (*ASKING, "Oracle-Ask", "Random", "Intention-Agnostic")
@@ -94,12 +95,13 @@ def test_oracle_ask_is_a_ceiling_and_reaches_its_day_optimum(sweep):
         for method in ASKING:
             assert top >= _summary(sweep[(t, method)])["utility"] - 1e-9, (t, method)
         records = _records(sweep[(t, "Oracle-Ask")])
+        budget = load_scenario(sweep[(t, "Oracle-Ask")] / "scenario.yaml").episode.ask_budget
         for day in range(DAYS):
             recs = [r for r in records if r["day"] == day]
             options = [StepOptions(r["intent_stage"]["policy_info"]["hindsight_none"],
                                    r["intent_stage"]["policy_info"]["hindsight_intent"])
                        for r in recs]
-            plan = plan_day(options, budget=4)
+            plan = plan_day(options, budget=budget)
             assert _paper_u(recs) == pytest.approx(plan.utility, abs=1e-9), (t, day)
 
 

@@ -149,6 +149,49 @@ def test_task_answer_replaces_tasks(catalog, vocabulary):
         ("banana", "kitchen_counter"), ("cereal_box", "dining_table")]
 
 
+def test_ask_rl_learns_whether_a_question_could_change_a_t(catalog, vocabulary):
+    from pact_drake.reasoning.ask_policy import question_needed
+    from pact_drake.reasoning.methods import make_robot
+
+    def ask(q):
+        return Answer(q.stage, "these", tasks=() if q.stage == Stage.INTENT else (
+            Task("pick_place", "put the banana on the dining table", "banana", "banana",
+                 "fruit", "kitchen_counter", "dining_table"),))
+
+    def records(rule: str, task_ask: bool, score: float, before: float = 0.0,
+                task_label: bool = True) -> tuple[tuple[bool, bool], tuple[bool, bool]]:
+        robot = make(vocabulary, intent_ask=True, task_ask=task_ask, feedback="each_step")
+        robot.intent_policy.ask_labels = robot.task_policy.ask_labels = rule
+        step = robot.act(type1_observation(), catalog, ask, Budget(5))
+        assert step.intent_stage.asked and step.task_stage.asked == task_ask
+        robot.learn(step, Feedback(False, (), (), score, intent_ask_needed=True,
+                                   task_ask_needed=task_label,
+                                   assistance_before_task_ask=before))
+        return robot.intent_policy.records[-1], robot.task_policy.records[-1]
+
+    # the intents were wrong, but the task answer set A_t to 1: no intent question could
+    # have changed it, so the assistance rule prices it as unneeded
+    assert records("assistance", task_ask=True, score=1.0)[0] == (True, False)
+    # controls: the judge's label; no task question; A_t still 0 after the task answer
+    assert records("judge", task_ask=True, score=1.0)[0] == (True, True)
+    assert records("assistance", task_ask=False, score=1.0)[0] == (True, True)
+    assert records("assistance", task_ask=True, score=0.0)[0] == (True, True)
+    # task stage: a right but incomplete kept set (the judge: not needed) would have
+    # scored A_t = 0, so the question was needed; a set that scored 1 did not need it
+    assert records("assistance", task_ask=True, score=1.0, task_label=False)[1] == (True, True)
+    assert records("judge", task_ask=True, score=1.0, task_label=False)[1] == (True, False)
+    assert records("assistance", task_ask=False, score=1.0, before=1.0,
+                   task_label=False)[1] == (False, False)
+    with pytest.raises(ValueError, match="unknown ask_labels rule 'x'"):
+        question_needed("x", Stage.TASK, Feedback(False, (), (), 0.0, False, False), False)
+    # ASK-RL prices questions by A_t; the classifiers learn from the judge's labels
+    rules = {m: {make_robot(m, CONFIG, 0, vocabulary=vocabulary).intent_policy.ask_labels,
+                 make_robot(m, CONFIG, 0, vocabulary=vocabulary).task_policy.ask_labels}
+             for m in ("ASK-RL", "ASK-SFT", "ASK-L2D", "ASK-Conformal")}
+    assert rules == {"ASK-RL": {"assistance"}, "ASK-SFT": {"judge"}, "ASK-L2D": {"judge"},
+                     "ASK-Conformal": {"judge"}}
+
+
 def test_type2_brings_objects_to_the_person(catalog, vocabulary):
     robot = make(vocabulary)
     obs = type2_observation()

@@ -25,6 +25,11 @@ the judged ``needed`` label gives the reward of *both* actions, so the actor
 maximises the exact expected reward E_{a~pi}[r(a)] = p r(Ask) + (1 - p) r(NoAsk)
 of the paper's table, the question cost c_ask included (asking where the
 question cannot change A_t costs c_ask, skipping a needed one costs 1).
+"Needed" is whether a question could change A_t
+(:func:`~reasoning.ask_policy.question_needed`, rule ``assistance``): at the
+intent stage the kept intents were wrong and no task question's answer set A_t
+to 1 afterwards; at the task stage the tasks kept before asking would not have
+scored A_t = 1 (the judge's task label passes a right but incomplete set).
 The budget is enforced outside the policy; when the policy wanted to ask but
 the budget refused, the transition is the skip that actually happened (a
 refused question is never an Ask sample).
@@ -353,6 +358,10 @@ class AskRLPolicy(AskPolicy):
 
     name = "ask_rl"
     VERSION = 1
+    # The reward prices a question by whether it could change A_t (issue 15): an intent
+    # question that a task question's answer made moot earns -c_ask, and skipping the task
+    # question over a right but incomplete task set costs 1.
+    ask_labels = "assistance"
 
     def __init__(
         self, stage: str, seed: int, config: Any, *, ppo_config: PPOConfig | None = None
