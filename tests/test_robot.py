@@ -185,9 +185,10 @@ def test_ask_rl_learns_whether_a_question_could_change_a_t(catalog, vocabulary):
     with pytest.raises(ValueError, match="unknown ask_labels rule 'x'"):
         question_needed("x", Stage.TASK, Feedback(False, (), (), 0.0, False, False), False)
     # ASK-RL prices questions by A_t; the classifiers learn from the judge's labels
-    rules = {m: {make_robot(m, CONFIG, 0, vocabulary=vocabulary).intent_policy.ask_labels,
-                 make_robot(m, CONFIG, 0, vocabulary=vocabulary).task_policy.ask_labels}
-             for m in ("ASK-RL", "ASK-SFT", "ASK-L2D", "ASK-Conformal")}
+    robots = {m: make_robot(m, CONFIG, 0, vocabulary=vocabulary)
+              for m in ("ASK-RL", "ASK-SFT", "ASK-L2D", "ASK-Conformal")}
+    rules = {m: {r.intent_policy.ask_labels, r.task_policy.ask_labels}
+             for m, r in robots.items()}
     assert rules == {"ASK-RL": {"assistance"}, "ASK-SFT": {"judge"}, "ASK-L2D": {"judge"},
                      "ASK-Conformal": {"judge"}}
 
