@@ -171,7 +171,11 @@ def assistance_correct(
     predicted: Sequence[Task], need: Need, catalog: SceneCatalog, vocab: Vocabulary | None = None
 ) -> bool:
     """The paper's A_t: non-empty final tasks in a perfect matching with the remaining ones."""
-    correct, recall = task_verdicts(predicted, need, catalog, vocab)
+    return _perfect(predicted, *task_verdicts(predicted, need, catalog, vocab))
+
+
+def _perfect(predicted: Sequence[Task], correct: Sequence[bool], recall: Sequence[bool]) -> bool:
+    """A_t from a task set's verdicts: non-empty, every task right, every remaining one covered."""
     return bool(predicted) and all(correct) and all(recall)
 
 
@@ -194,7 +198,7 @@ def judge(
     vocab = vocabulary or load_vocabulary()
     intent_correct = _intents_sufficient(final_intents, need.intent, vocab)
     task_correct, task_recall = task_verdicts(final_tasks, need, catalog, vocab)
-    score = float(bool(final_tasks) and all(task_correct) and all(task_recall))
+    score = float(_perfect(final_tasks, task_correct, task_recall))
     intent_labels = tuple(
         isinstance(s.candidate, Intent) and intent_matches(s.candidate, need.intent, vocab)
         for s in intent_candidates
@@ -215,6 +219,6 @@ def judge(
         task_ask_needed=not (kept_tasks_before_ask and all(kept_correct)),
         intent_candidate_labels=intent_labels,
         task_candidate_labels=task_labels,
-        assistance_before_task_ask=float(bool(kept_tasks_before_ask) and all(kept_correct)
-                                         and all(kept_recall)),
+        assistance_before_task_ask=float(_perfect(kept_tasks_before_ask, kept_correct,
+                                                  kept_recall)),
     )
