@@ -67,6 +67,10 @@ def run_stats(data: RunData, budget: int) -> dict:
     acc = {d: data.days[k]["task_accuracy"] for k, d in enumerate(days)}
     person = {d: by_day[d][0].person for d in days}
     new_person = [d for k, d in enumerate(days) if k and person[d] != person[days[k - 1]]]
+    # a person the robot has not met before (the settings rotate three people, so most
+    # "new person" days above bring back someone it has met)
+    first_met = [d for k, d in enumerate(days)
+                 if k and person[d] not in {person[e] for e in days[:k]}]
     by_hour: dict[int, int] = defaultdict(int)
     for r in data.records:
         by_hour[r.hour] += asks(r)
@@ -75,6 +79,7 @@ def run_stats(data: RunData, budget: int) -> dict:
             "ask": data.summary["ask_rate"], "ask0": rate[days[0]], "askN": rate[days[-1]],
             "acc0": acc[days[0]], "accN": acc[days[-1]],
             "new": [(rate[d], rate[days[days.index(d) - 1]]) for d in new_person],
+            "first_met": [(rate[d], rate[days[days.index(d) - 1]]) for d in first_met],
             "by_hour": dict(by_hour), "bound": sum(bound) / max(len(bound), 1)}
 
 
@@ -163,8 +168,11 @@ def targets(cells: dict, args) -> list[str]:
                     line(f"re-ask {m} type{t} {s}", None, "")
                     continue
                 a, b = statistics.fmean(x for x, _ in new), statistics.fmean(y for _, y in new)
+                first = [p for r in runs(t, s, m) for p in r["first_met"]]
+                fa, fb = (statistics.fmean(v[i] for v in first) for i in (0, 1))
                 line(f"re-ask {m} type{t} {s}", a > b,
-                     f"new-person day {a:.3f} vs day before {b:.3f} (gap {a - b:+.3f})")
+                     f"new-person day {a:.3f} vs day before {b:.3f} (gap {a - b:+.3f}); "
+                     f"first meetings only, for reference: {fa:.3f} vs {fb:.3f}")
     # better than passive
     for m in ("ASK-RL", "ASK-L2D"):
         wins, n = 0, 0

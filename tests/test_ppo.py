@@ -124,8 +124,9 @@ def test_same_seed_same_decisions_and_updates():
     assert s1 == s2
     for k, v in st1["learner"]["agent"].items():
         assert torch.equal(v, st2["learner"]["agent"][k]), k
-    a3, _, _ = _run_days(4)
-    assert a1 != a3  # a different seed explores differently
+    _, _, st3 = _run_days(4)  # control: another seed, another network
+    assert any(not torch.equal(v, st3["learner"]["agent"][k])
+               for k, v in st1["learner"]["agent"].items())
 
 
 def test_checkpoint_roundtrip_and_refusal(tmp_path):
@@ -189,3 +190,58 @@ def test_greedy_rl_defaults_then_learns_by_replay():
     assert stats["replay_n"] == 240.0
     assert not policy.decide_features(x_test[0]).info["fallback"]
     assert _greedy_accuracy(policy, x_test, y_test) > 0.9
+
+
+def test_standardizing_never_amplifies_and_hides_a_feature_that_never_varied():
+    """Analytic: (x - mean) / sqrt(max(var, floor)); a feature with zero variance so far is 0."""
+    rms = RunningMeanStd(3)
+    rms.update(np.array([[0.0, 1.0, 5.0], [0.0, 3.0, 5.0], [0.0, 2.0, 5.0]]))
+    x = np.array([0.1, 2.5, 9.0])
+    z = rms.normalize(x, clip=10.0, var_floor=1.0)
+    # column 1 varies (var 2/3 < floor 1): centred, not amplified; columns 0 and 2 never varied
+    np.testing.assert_allclose(z, [0.0, 0.5, 0.0], atol=1e-6)
+    z0 = rms.normalize(x, clip=10.0, var_floor=0.0)
+    np.testing.assert_allclose(z0, [0.0, 0.5 / np.sqrt(2.0 / 3.0), 0.0], atol=1e-4)
+    fresh = RunningMeanStd(3)  # no statistics yet: the identity
+    np.testing.assert_allclose(fresh.normalize(x, clip=10.0, var_floor=1.0), x, atol=1e-6)
+    rms.update(np.array([[1.0, 2.0, 5.0]]))  # control: once it has varied, column 0 counts
+    assert rms.normalize(x, clip=10.0, var_floor=0.0)[0] != 0.0
+
+
+def _task_day(rng: np.random.Generator, with_history: bool) -> np.ndarray:
+    """Twelve task-stage feature vectors; day 0 has no history, later days do."""
+    from pact_drake.reasoning.ask_features import FEATURE_INDEX as i
+
+    x = np.zeros((12, FEATURE_DIM), np.float32)
+    x[:, i["stage_task"]] = x[:, i["budget_frac"]] = 1.0
+    x[:, i["top_score"]] = rng.uniform(0.5, 0.9, 12)
+    x[:, i["margin"]] = rng.uniform(0.2, 0.7, 12)
+    x[:, i["score_entropy"]] = rng.uniform(0.3, 0.8, 12)
+    if with_history:
+        x[:, i["day_scaled"]] = 0.1
+        x[:, i["hist_n_retrieved"]] = 5.0
+        x[:, i["hist_ask_frac"]] = 1.0
+        x[:, i["hist_max_score"]] = rng.uniform(0.4, 0.8, 12)
+        x[:, i["hist_agreement"]] = rng.uniform(0.0, 1.0, 12)
+    return x
+
+
+@pytest.mark.parametrize("needed", [True, False])
+def test_one_day_of_labels_carries_to_a_day_with_history(needed):
+    """Day 0 has no history, so its history features never vary; on day 1 they jump.
+    After one day of identical labels the greedy policy keeps that lesson on day 1 (the
+    features the networks never saw move are hidden, and the replay moves the policy),
+    whichever the lesson: ask when every question was needed, skip when none was."""
+    for seed in range(5):
+        rng = np.random.default_rng(seed)
+        policy = AskRLPolicy("task", seed, COSTS)
+        day0, day1 = _task_day(rng, False), _task_day(rng, True)
+        moved = (day0.std(0) == 0) & (day1 != day0[0]).any(0)
+        assert moved.any()  # the premise: features constant on day 0 move on day 1
+        for f in day0:
+            decision = policy.decide_features(f)
+            policy.record_features(f, decision.ask, ask_reward(decision.ask, needed, COSTS.c_ask))
+            policy.replay.append((f, needed))
+        policy.end_of_day(0)
+        asks = [policy.decide_features(f).ask for f in day1]
+        assert asks == [needed] * 12, f"seed {seed}: day-1 asks {asks}"

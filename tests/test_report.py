@@ -272,13 +272,15 @@ def _curves(fig) -> set[tuple]:
 
 @pytest.fixture(scope="module")
 def real_sweep(tmp_path_factory):
-    """ASK-RL and No-Ask x 2 seeds, one type and setting, 2 days of 12 steps, at fidelity
-    none: the records run_episode writes."""
+    """ASK-RL, No-Ask and Oracle x 2 seeds, one type and setting, 2 days of 12 steps, at
+    fidelity none: the records run_episode writes. Oracle is there because its own guesses
+    are right: where a method's guesses never are (the default person's remaining tasks),
+    its task accuracy is its task-question recall, and the two figures coincide."""
     from pact_drake.run.episode import run_episode
     from pact_drake.run.protocol import plan_protocol
 
     root = tmp_path_factory.mktemp("real")
-    specs = plan_protocol(["ASK-RL", "No-Ask"], ["same_person_same_scene"], [1],
+    specs = plan_protocol(["ASK-RL", "No-Ask", "Oracle"], ["same_person_same_scene"], [1],
                           [0, 1], days=2, steps_per_day=12, fidelity="none")
     for spec in specs:
         run_episode(spec.load(), root / spec.run_name, progress=False)
@@ -291,7 +293,7 @@ def test_each_figure_shows_what_no_other_does(real_sweep):
     from pact_drake.run.run_dir import find_run_dirs
 
     runs = [report.load_run(rd) for rd in find_run_dirs([real_sweep])]
-    assert len(runs) == 4 and all(len(r.records) == 24 for r in runs)
+    assert len(runs) == 6 and all(len(r.records) == 24 for r in runs)
     figures = report.figures_for(runs)
     shown = {name: _curves(fig) for name, fig in figures.items()}
     for name, curves in shown.items():
@@ -304,13 +306,14 @@ def test_each_figure_shows_what_no_other_does(real_sweep):
         assert panels[a] != panels[b], f"panel {a} repeats panel {b}"
     # Why ask_policy_quality draws no intent precision: an answer fixes the intent, so it
     # is ask_impact's intent F1 gain but where the robot's guess before asking was partly
-    # right (then the gain is larger). They agree on most run-days (3 of 4 here).
+    # right (then the gain is larger). They agree on most run-days where the robot asked
+    # an intent question (both here: ASK-RL asks none from day 1 on).
     from pact_drake.run.report_stats import ask_quality_by_day
 
     pairs = [(q["intent_ask_precision"], g["intent_f1_gain"]) for r in runs
              for q, g in zip(ask_quality_by_day(r.records), r.gains_by_day, strict=True)]
     finite = [(p, g) for p, g in pairs if np.isfinite(p)]
-    assert len(finite) >= 3
+    assert len(finite) >= 2
     assert sum(p == pytest.approx(g) for p, g in finite) > len(finite) / 2
     # The two duplicates the issue names are gone: intent accuracy equals intent F1 in
     # these runs, and the ASK policy quality is no second view of the ASK rate.

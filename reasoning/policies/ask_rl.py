@@ -20,11 +20,13 @@ action is *sampled* with the policy's own seeded ``torch.Generator`` and
 the uncertainty default (:mod:`reasoning.policies._default`), not a coin flip.
 
 Learning across days: besides the PPO step on the day's trajectory, every
-judged decision of every day so far is replayed (``replay_epochs`` passes):
-the judged ``needed`` label gives the reward of *both* actions, so the actor
-maximises the exact expected reward E_{a~pi}[r(a)] = p r(Ask) + (1 - p) r(NoAsk)
-of the paper's table, the question cost c_ask included (asking where the
-question cannot change A_t costs c_ask, skipping a needed one costs 1).
+judged decision of every day so far is replayed (``replay_epochs`` passes, and
+at least ``replay_min_steps`` gradient steps, so that the first days' few
+decisions move the policy): the judged ``needed`` label gives the reward of
+*both* actions, so the actor maximises the exact expected reward
+E_{a~pi}[r(a)] = p r(Ask) + (1 - p) r(NoAsk) of the paper's table, the question
+cost c_ask included (asking where the question cannot change A_t costs c_ask,
+skipping a needed one costs 1).
 "Needed" is whether a question could change A_t
 (:func:`~reasoning.ask_policy.question_needed`, rule ``assistance``): at the
 intent stage the kept intents were wrong and no task question's answer set A_t
@@ -33,6 +35,11 @@ scored A_t = 1 (the judge's task label passes a right but incomplete set).
 The budget is enforced outside the policy; when the policy wanted to ask but
 the budget refused, the transition is the skip that actually happened (a
 refused question is never an Ask sample).
+
+Features are standardized with the running statistics of earlier days, never
+amplified (variance floor ``obs_var_floor``), and a feature that has not varied
+yet reads 0: on day 0 there is no history, and a network that never saw the
+history features move would read their first values as noise.
 """
 
 from __future__ import annotations
@@ -82,9 +89,11 @@ class PPOConfig:
     target_kl: float | None = None  # stop the epoch loop early above this KL
     explore: bool = False  # True: sample actions (recorded); False: greedy P(ask) > 0.5
     replay_epochs: int = 30  # day-end passes of the full-information replay over all days
+    replay_min_steps: int = 300  # at least this many replay steps a day, so few decisions move it
     replay_batch: int = 128  # minibatch of the replay
     norm_obs: bool = True  # standardize features with running statistics (updated at day end)
     obs_clip: float = 10.0  # clip standardized features to +-obs_clip
+    obs_var_floor: float = 1.0  # standardize by at least this variance: never amplify a feature
 
 
 def compute_gae(
@@ -130,8 +139,16 @@ class RunningMeanStd:
         m2 = self.var * self.count + b_var * b_count + delta**2 * self.count * b_count / total
         self.mean, self.var, self.count = self.mean + delta * b_count / total, m2 / total, total
 
-    def normalize(self, x: np.ndarray, clip: float) -> np.ndarray:
-        z = (x - self.mean) / np.sqrt(self.var + 1e-8)
+    def normalize(self, x: np.ndarray, clip: float, var_floor: float = 0.0) -> np.ndarray:
+        """Standardized ``x``, clipped to +-``clip``; divided by at least ``var_floor``'s root.
+
+        Once statistics exist, a feature that has never varied is 0: it carries no
+        information yet, and a network that never saw it move must not read its first move
+        (day 0 has no history; on day 1 the history features would otherwise jump).
+        """
+        z = (x - self.mean) / np.sqrt(np.maximum(self.var, var_floor) + 1e-8)
+        if self.count:
+            z = np.where(self.var > 0.0, z, 0.0)
         return np.clip(z, -clip, clip).astype(np.float32)
 
 
@@ -168,7 +185,8 @@ class PPOLearner:
         """What the networks see: standardized features when ``norm_obs``."""
         if not self.cfg.norm_obs:
             return np.asarray(x, np.float32)
-        return self.obs_rms.normalize(np.asarray(x, np.float64), self.cfg.obs_clip)
+        return self.obs_rms.normalize(np.asarray(x, np.float64), self.cfg.obs_clip,
+                                      self.cfg.obs_var_floor)
 
     @torch.no_grad()
     def act(self, x: np.ndarray, explore: bool) -> tuple[int, float, float, float]:
@@ -424,7 +442,8 @@ class AskRLPolicy(AskPolicy):
         r_ask = needed * (1.0 - self.c_ask) - (1.0 - needed) * self.c_ask
         r_skip = 1.0 - 2.0 * needed
         losses = []
-        for _ in range(cfg.replay_epochs):
+        batches = -(-n // cfg.replay_batch)
+        for _ in range(max(cfg.replay_epochs, -(-cfg.replay_min_steps // batches))):
             order = torch.randperm(n, generator=learner.generator)
             for start in range(0, n, cfg.replay_batch):
                 mb = order[start:start + cfg.replay_batch]
