@@ -89,7 +89,7 @@ class PPOConfig:
     target_kl: float | None = None  # stop the epoch loop early above this KL
     explore: bool = False  # True: sample actions (recorded); False: greedy P(ask) > 0.5
     replay_epochs: int = 30  # day-end passes of the full-information replay over all days
-    replay_min_steps: int = 300  # at least this many replay steps a day, so few decisions move it
+    replay_min_steps: int = 100  # at least this many replay steps a day, so few decisions move it
     replay_batch: int = 128  # minibatch of the replay
     norm_obs: bool = True  # standardize features with running statistics (updated at day end)
     obs_clip: float = 10.0  # clip standardized features to +-obs_clip
