@@ -71,6 +71,10 @@ def run_stats(data: RunData, budget: int) -> dict:
     # "new person" days above bring back someone it has met)
     first_met = [d for k, d in enumerate(days)
                  if k and person[d] not in {person[e] for e in days[:k]}]
+
+    def against_day_before(ds: list[int]) -> list[tuple[float, float]]:
+        return [(rate[d], rate[days[days.index(d) - 1]]) for d in ds]
+
     by_hour: dict[int, int] = defaultdict(int)
     for r in data.records:
         by_hour[r.hour] += asks(r)
@@ -78,8 +82,7 @@ def run_stats(data: RunData, budget: int) -> dict:
     return {"U": data.summary["utility"], "acc": data.summary["task_accuracy"],
             "ask": data.summary["ask_rate"], "ask0": rate[days[0]], "askN": rate[days[-1]],
             "acc0": acc[days[0]], "accN": acc[days[-1]],
-            "new": [(rate[d], rate[days[days.index(d) - 1]]) for d in new_person],
-            "first_met": [(rate[d], rate[days[days.index(d) - 1]]) for d in first_met],
+            "new": against_day_before(new_person), "first_met": against_day_before(first_met),
             "by_hour": dict(by_hour), "bound": sum(bound) / max(len(bound), 1)}
 
 
@@ -167,9 +170,9 @@ def targets(cells: dict, args) -> list[str]:
                 if not new:
                     line(f"re-ask {m} type{t} {s}", None, "")
                     continue
-                a, b = statistics.fmean(x for x, _ in new), statistics.fmean(y for _, y in new)
+                a, b = (statistics.fmean(col) for col in zip(*new, strict=True))
                 first = [p for r in runs(t, s, m) for p in r["first_met"]]
-                fa, fb = (statistics.fmean(v[i] for v in first) for i in (0, 1))
+                fa, fb = (statistics.fmean(col) for col in zip(*first, strict=True))
                 line(f"re-ask {m} type{t} {s}", a > b,
                      f"new-person day {a:.3f} vs day before {b:.3f} (gap {a - b:+.3f}); "
                      f"first meetings only, for reference: {fa:.3f} vs {fb:.3f}")

@@ -19,7 +19,7 @@ default: &default
     person: person_01
     method: ASK-RL
     fidelity: physics
-    ask_budget: 20  # the smallest budget that rarely decides (docs/metrics.md, "The ask budget")
+    ask_budget: 20  # the smallest swept budget that rarely decides in any cell (docs/metrics.md)
     c_ask: 0.3
     c_err: 1.0
 

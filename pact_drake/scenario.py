@@ -125,8 +125,9 @@ class EpisodeConfig:
             ``kinematic`` (the same plans, no contact) or ``none`` (nothing
             executed, no Drake).
         ask_budget: questions allowed per day (20: the smallest of the swept budgets on
-            which the best learned policy runs out on fewer than 20% of days, so
-            the policy, not the budget, decides how often it asks; docs/metrics.md).
+            which the best learned policy runs out on fewer than 20% of days in every
+            cell, so the policy, not the budget, decides how often it asks;
+            docs/metrics.md).
         c_ask: cost of asking one question.
         c_err: cost of an error.
         first_hour: clock hour of the first step.

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 import torch
 from pact_drake.reasoning.ask_env import synthetic_contexts
-from pact_drake.reasoning.ask_features import FEATURE_DIM
+from pact_drake.reasoning.ask_features import FEATURE_DIM, FEATURE_INDEX
 from pact_drake.reasoning.policies import AskRLPolicy, PolicyCheckpointError, PPOConfig
 from pact_drake.reasoning.policies.ask_rl import RunningMeanStd, compute_gae
 from pact_drake.reasoning.policies.rewards import ask_reward
@@ -210,8 +210,7 @@ def test_standardizing_never_amplifies_and_hides_a_feature_that_never_varied():
 
 def _task_day(rng: np.random.Generator, with_history: bool) -> np.ndarray:
     """Twelve task-stage feature vectors; day 0 has no history, later days do."""
-    from pact_drake.reasoning.ask_features import FEATURE_INDEX as i
-
+    i = FEATURE_INDEX
     x = np.zeros((12, FEATURE_DIM), np.float32)
     x[:, i["stage_task"]] = x[:, i["budget_frac"]] = 1.0
     x[:, i["top_score"]] = rng.uniform(0.5, 0.9, 12)
