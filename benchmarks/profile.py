@@ -34,7 +34,9 @@ from pact_drake.planners.collision import PlanningWorld
 STAGES: list[tuple[str, list[tuple[str, str]]]] = [
     ("station build", [("run/embodiment.py", "_ensure_station")]),
     ("first task: person clip + perception", [("run/embodiment.py", "perform")]),
-    ("  head-camera rendering", [("sim/head_camera.py", "label"),
+    # _label: every label image, drawn for the station's state (label) or for a
+    # FrameState (label_of, the frames the label worker did not take).
+    ("  head-camera rendering, this process", [("sim/head_camera.py", "_label"),
                                  ("sim/head_camera.py", "depth"),
                                  ("sim/head_camera.py", "color")]),
     ("  pose tracking + activity model", [("run/perception/pose_tracker.py", "track"),

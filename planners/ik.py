@@ -43,6 +43,7 @@ class FetchIK:
         self.angle_tolerance = angle_tolerance
         self.num_solves = 0
         self.solve_time_s = 0.0
+        self._last_program = None  # (key, program, q, its InverseKinematics)
 
     def X_WG(self, q: np.ndarray) -> RigidTransform:
         self.plant.SetPositions(self.context, q)
@@ -74,33 +75,14 @@ class FetchIK:
         free = m.arm if hold_torso else m.arm_torso
         fixed = np.setdiff1d(np.arange(m.n), free)
         nominal = m.ready if nominal is None else nominal
+        # The fixed joints where q_fixed has them, inside their limits (a physics state
+        # may hold one a hair outside: the program would then be infeasible).
+        pinned = np.clip(q_fixed[fixed], m.lower[fixed], m.upper[fixed])
+        started = time.perf_counter()
+        prog, q = self._program(X_WG, free, fixed, pinned, nominal, level_band)
+        self.solve_time_s += time.perf_counter() - started
         for seed in seeds:
             started = time.perf_counter()
-            ik = InverseKinematics(self.plant, self.context, with_joint_limits=True)
-            q = ik.q()
-            prog = ik.get_mutable_prog()
-            # The fixed joints where q_fixed has them, inside their limits (a physics
-            # state may hold one a hair outside: the program would then be infeasible).
-            pinned = np.clip(q_fixed[fixed], m.lower[fixed], m.upper[fixed])
-            prog.AddBoundingBoxConstraint(pinned, pinned, q[fixed])
-            p = X_WG.translation()
-            tol = self.position_tolerance
-            ik.AddPositionConstraint(
-                self.grasp_frame, np.zeros(3), self.plant.world_frame(), p - tol, p + tol
-            )
-            ik.AddOrientationConstraint(
-                self.plant.world_frame(),
-                X_WG.rotation(),
-                self.grasp_frame,
-                RigidTransform().rotation(),
-                self.angle_tolerance,
-            )
-            if level_band is not None:
-                wrist = self.plant.GetFrameByName("wrist_flex_link")
-                lo = np.array([-np.inf, -np.inf, p[2] + level_band[0]])
-                hi = np.array([np.inf, np.inf, p[2] + level_band[1]])
-                ik.AddPositionConstraint(wrist, np.zeros(3), self.plant.world_frame(), lo, hi)
-            prog.AddQuadraticErrorCost(np.eye(len(free)) * 0.1, nominal[free], q[free])
             guess = np.array(q_fixed, float)
             guess[free] = np.clip(seed[free], m.lower[free], m.upper[free])
             prog.SetInitialGuess(q, guess)
@@ -115,3 +97,39 @@ class FetchIK:
             if accept is None or accept(sol):
                 return sol
         return None
+
+    def _program(self, X_WG: RigidTransform, free: np.ndarray, fixed: np.ndarray,
+                 pinned: np.ndarray, nominal: np.ndarray,
+                 level_band: tuple[float, float] | None):
+        """The IK program (and its q) for this target: the last one again when the target,
+        the pinned joints, the nominal posture and the band are the same (a search tries
+        seed after seed on one target; only the initial guess changes)."""
+        key = (np.asarray(X_WG.GetAsMatrix34()).tobytes(), free.tobytes(), pinned.tobytes(),
+               np.asarray(nominal, float).tobytes(), level_band)
+        if self._last_program is not None and self._last_program[0] == key:
+            return self._last_program[1], self._last_program[2]
+        ik = InverseKinematics(self.plant, self.context, with_joint_limits=True)
+        q = ik.q()
+        prog = ik.get_mutable_prog()
+        prog.AddBoundingBoxConstraint(pinned, pinned, q[fixed])
+        p = X_WG.translation()
+        tol = self.position_tolerance
+        ik.AddPositionConstraint(
+            self.grasp_frame, np.zeros(3), self.plant.world_frame(), p - tol, p + tol
+        )
+        ik.AddOrientationConstraint(
+            self.plant.world_frame(),
+            X_WG.rotation(),
+            self.grasp_frame,
+            RigidTransform().rotation(),
+            self.angle_tolerance,
+        )
+        if level_band is not None:
+            wrist = self.plant.GetFrameByName("wrist_flex_link")
+            lo = np.array([-np.inf, -np.inf, p[2] + level_band[0]])
+            hi = np.array([np.inf, np.inf, p[2] + level_band[1]])
+            ik.AddPositionConstraint(wrist, np.zeros(3), self.plant.world_frame(), lo, hi)
+        prog.AddQuadraticErrorCost(np.eye(len(free)) * 0.1, nominal[free], q[free])
+        # The program holds pointers into ik (its constraints): keep ik alive with it.
+        self._last_program = (key, prog, q, ik)
+        return prog, q

@@ -22,6 +22,9 @@ from mcap.reader import make_reader
 from mcap.records import Message
 from mcap.stream_reader import StreamReader
 from mcap_protobuf.decoder import DecoderFactory
+from pydrake.common.eigen_geometry import Quaternion
+from pydrake.math import RotationMatrix
+from pydrake.multibody.tree import BodyIndex
 
 from pact_drake.logs.episode_logger import LoggingConfig
 from pact_drake.logs.mcap_log import (
@@ -274,6 +277,43 @@ def test_logging_does_not_change_the_simulation(tmp_path):
         logged = simulate(logger)
         assert logger.system.busy_s > 0
     assert np.array_equal(simulate(None), logged)
+
+
+def test_every_moving_frame_on_tf_is_the_plants_pose(tmp_path):
+    """/tf poses the objects from their free joints' q and the Fetch's links from the
+    plant's body poses: both are the plant's poses, to rounding, after physics moved them."""
+    from pact_drake.logs.episode_logger import EpisodeLogger
+    from pact_drake.logs.mcap_system import body_frame_name
+    from pact_drake.sim.station import build_station
+    from tests.fixtures.logged_steps import ready_trajectory, scenario
+
+    with EpisodeLogger(tmp_path, LoggingConfig()) as logger:
+        station = build_station(scenario(), **logger.station_kwargs())
+        logger.on_station(station)
+        logger.on_step_start(0, 0, 9)
+        station.wake_all()
+        station.command_trajectory(ready_trajectory(station, duration=0.6))
+        station.advance(0.73)  # between ticks: the write below is the last /tf
+        system = logger.system
+        system.write(system.GetMyContextFromRoot(station.context))
+        plant, ctx = station.plant, station.plant_context()
+        bodies = [plant.get_body(BodyIndex(i)) for i, _ in system._moving]
+        expected = {body_frame_name(plant, b): plant.EvalBodyPoseInWorld(ctx, b)
+                    for b in bodies}
+        assert len(system._free_rows) >= 20 and len(system._linked_rows) >= 10  # both paths
+    msgs, _ = read_all(logger.mcap_path)
+    last_tf = [m[2] for m in msgs if m[0] == Topics.TF][-1]
+    last = {tf.child_frame_id: tf for tf in last_tf.transforms}
+    for name, X in expected.items():
+        tf = last[name]
+        p = [tf.translation.x, tf.translation.y, tf.translation.z]
+        r = tf.rotation
+        R = RotationMatrix(Quaternion(np.array([r.w, r.x, r.y, r.z]))).matrix()
+        assert np.allclose(p, X.translation(), atol=1e-12, rtol=0), name
+        assert np.allclose(R, X.rotation().matrix(), atol=1e-12, rtol=0), name
+        assert r.w >= 0, name
+    assert any(n.startswith("objects/") for n in expected)
+    assert any(n.startswith("fetch/") for n in expected)
 
 
 @pytest.mark.slow

@@ -4,8 +4,9 @@
 simulated time of each tick (``SimClock``):
 
 * ``/tf`` (``foxglove.FrameTransforms``): every plant body that is not welded to the
-  world (``fetch/<link>``, ``objects/<id>``), read from the plant's ``body_poses``
-  output, plus the person's links (``humanoid/<link>``) from its ``person_pose``;
+  world (``fetch/<link>``, ``objects/<id>``): a free body's pose from its floating
+  joint's q in the plant's state, the others' from the plant's ``body_poses`` output;
+  plus the person's links (``humanoid/<link>``) from its ``person_pose``;
 * ``/joint_states`` (``foxglove.JointStates``): the Fetch's q and v from its state;
 * ``/person/joint_states``: the person's 18-vector pose (x, y, z, yaw, joints).
 
@@ -25,6 +26,7 @@ from collections.abc import Callable, Mapping
 
 import numpy as np
 from foxglove_schemas_protobuf.FrameTransforms_pb2 import FrameTransforms
+from foxglove_schemas_protobuf.JointStates_pb2 import JointStates
 from pydrake.common.value import AbstractValue
 from pydrake.geometry import (
     Box,
@@ -42,6 +44,7 @@ from pydrake.multibody.plant import MultibodyPlant
 from pydrake.multibody.tree import Body, BodyIndex, ModelInstanceIndex
 from pydrake.systems.framework import Context, DiagramBuilder, EventStatus, LeafSystem
 
+from pact_drake.logs.joint_encoding import JointStatesEncoder
 from pact_drake.logs.mcap_log import (
     WORLD_FRAME,
     McapConfig,
@@ -51,7 +54,6 @@ from pact_drake.logs.mcap_log import (
     SimClock,
     Topics,
     frame_transforms,
-    joint_states,
     scene_entity,
 )
 from pact_drake.logs.tf_encoding import FrameTransformsEncoder
@@ -69,18 +71,63 @@ def pose_of(X: RigidTransform) -> Pose:
 
 
 def poses_of(Xs) -> tuple[np.ndarray, np.ndarray]:
-    """(n, 3) translations and (n, 4) wxyz quaternions of RigidTransforms, vectorised."""
+    """(n, 3) translations and (n, 4) unit wxyz quaternions (w >= 0) of RigidTransforms,
+    vectorised."""
     if not len(Xs):
         return np.zeros((0, 3)), np.zeros((0, 4))
     A = np.array([X.GetAsMatrix34() for X in Xs])
-    R = A[:, :, :3]
-    d0, d1, d2 = R[:, 0, 0], R[:, 1, 1], R[:, 2, 2]
-    w = np.sqrt(np.maximum(0.0, 1 + d0 + d1 + d2)) / 2
-    x = np.copysign(np.sqrt(np.maximum(0.0, 1 + d0 - d1 - d2)) / 2, R[:, 2, 1] - R[:, 1, 2])
-    y = np.copysign(np.sqrt(np.maximum(0.0, 1 - d0 + d1 - d2)) / 2, R[:, 0, 2] - R[:, 2, 0])
-    z = np.copysign(np.sqrt(np.maximum(0.0, 1 - d0 - d1 + d2)) / 2, R[:, 1, 0] - R[:, 0, 1])
-    q = np.column_stack([w, x, y, z])
-    return A[:, :, 3], q / np.linalg.norm(q, axis=1, keepdims=True)
+    return A[:, :, 3], quaternions_of(A[:, :, :3])
+
+
+def _shepperd_map() -> tuple[np.ndarray, np.ndarray]:
+    """(W, b) with R.reshape(9) @ W + b = the 16 entries of K = 4 q q^T (wxyz order)."""
+    terms = {  # (row, column of K): [(sign, i, j) of R entries], constant
+        (0, 0): ([(1, 0, 0), (1, 1, 1), (1, 2, 2)], 1), (1, 1): ([(1, 0, 0), (-1, 1, 1),
+                                                                  (-1, 2, 2)], 1),
+        (2, 2): ([(-1, 0, 0), (1, 1, 1), (-1, 2, 2)], 1),
+        (3, 3): ([(-1, 0, 0), (-1, 1, 1), (1, 2, 2)], 1),
+        (0, 1): ([(1, 2, 1), (-1, 1, 2)], 0), (0, 2): ([(1, 0, 2), (-1, 2, 0)], 0),
+        (0, 3): ([(1, 1, 0), (-1, 0, 1)], 0), (1, 2): ([(1, 0, 1), (1, 1, 0)], 0),
+        (1, 3): ([(1, 0, 2), (1, 2, 0)], 0), (2, 3): ([(1, 1, 2), (1, 2, 1)], 0),
+    }
+    W, b = np.zeros((9, 16)), np.zeros(16)
+    for (a, c), (entries, constant) in terms.items():
+        for row, col in {(a, c), (c, a)}:
+            b[4 * row + col] = constant
+            for sign, i, j in entries:
+                W[3 * i + j, 4 * row + col] = sign
+    return W, b
+
+
+_SHEPPERD_W, _SHEPPERD_B = _shepperd_map()
+
+
+def quaternions_of(R: np.ndarray) -> np.ndarray:
+    """(n, 4) unit wxyz quaternions (w >= 0) of (n, 3, 3) rotation matrices.
+
+    Shepperd's method: K = 4 q q^T is linear in R; the row of K through its largest
+    diagonal entry is q scaled by 4|q_k|, normalised here. Every component is accurate
+    to rounding (taking each from the diagonal alone loses half the digits of a small
+    one)."""
+    n = len(R)
+    K = R.reshape(n, 9) @ _SHEPPERD_W + _SHEPPERD_B  # K's rows, one after the other
+    k = np.argmax(K[:, ::5], axis=1)  # entries 0, 5, 10, 15: the diagonal
+    q = K.reshape(n, 4, 4)[np.arange(n), k]
+    q /= np.sqrt((q * q).sum(axis=1))[:, None]
+    q *= np.where(q[:, :1] < 0, -1.0, 1.0)
+    return q
+
+
+def free_body_poses(q: np.ndarray, quaternion_at: np.ndarray, position_at: np.ndarray
+                    ) -> tuple[np.ndarray, np.ndarray]:
+    """(n, 3) translations and (n, 4) unit wxyz quaternions (w >= 0, as :func:`poses_of`
+    gives them) of free bodies, read from the plant's positions ``q``: each body's
+    quaternion floating joint holds (qw, qx, qy, qz, x, y, z); ``quaternion_at`` (n, 4)
+    and ``position_at`` (n, 3) index them in ``q``."""
+    quat = q[quaternion_at]
+    quat /= np.sqrt((quat * quat).sum(axis=1))[:, None]
+    quat *= np.where(quat[:, :1] < 0, -1.0, 1.0)
+    return q[position_at], quat
 
 
 def body_frame_name(plant: MultibodyPlant, body: Body) -> str:
@@ -185,8 +232,9 @@ class McapStreamSystem(LeafSystem):
 
     Input ports: ``body_poses`` (the plant's, a list of RigidTransform by BodyIndex),
     ``fetch_state`` ([q; v] of the Fetch), ``person_pose`` (18-vector, optional to
-    connect). Nothing is written while ``active`` is False (the default, until the
-    logger's first step anchors the clock) or no log is attached.
+    connect), ``plant_state`` (the plant's [q; v]). Nothing is written while ``active``
+    is False (the default, until the logger's first step anchors the clock) or no log is
+    attached.
     """
 
     def __init__(self, plant: MultibodyPlant, fetch: ModelInstanceIndex,
@@ -200,12 +248,23 @@ class McapStreamSystem(LeafSystem):
         self.log = log
         self.active = False  # the episode logger switches it on at its first step
         self._person_links = person_links
+        self._person_cache: tuple[bytes, list[str], np.ndarray, np.ndarray] | None = None
         self._joint_names = tuple(fetch_joint_names)
         self._nq = plant.num_positions(fetch)
         self._nv = plant.num_velocities(fetch)
         moving = [plant.get_body(i) for i in _body_indices(plant)
                   if not is_welded_to_world(plant, plant.get_body(i))]
         self._moving = [(int(b.index()), body_frame_name(plant, b)) for b in moving]
+        # Free bodies (the objects) are posed straight from the plant's positions; the
+        # others (the Fetch's links) from the plant's body poses.
+        free = [k for k, b in enumerate(moving) if _posed_by_its_q(plant, b)]
+        self._free_rows = np.array(free, dtype=int)
+        starts = np.array([moving[k].floating_positions_start() for k in free], dtype=int)
+        self._free_quaternion_at = starts.reshape(-1, 1) + np.arange(4)
+        self._free_position_at = starts.reshape(-1, 1) + np.arange(4, 7)
+        self._linked_rows = np.array([k for k in range(len(moving)) if k not in set(free)],
+                                     dtype=int)
+        self._nq_plant = plant.num_positions()
         self._static = [(int(plant.get_body(i).index()), body_frame_name(plant, plant.get_body(i)))
                         for i in _body_indices(plant)
                         if is_welded_to_world(plant, plant.get_body(i))
@@ -214,6 +273,11 @@ class McapStreamSystem(LeafSystem):
                                       AbstractValue.Make([RigidTransform()] * plant.num_bodies()))
         self.DeclareVectorInputPort("fetch_state", self._nq + self._nv)
         self.DeclareVectorInputPort("person_pose", len(PERSON_POSE_NAMES))
+        self.DeclareVectorInputPort("plant_state", plant.num_multibody_states())
+        self._joint_encoders = {
+            "fetch": JointStatesEncoder(self._joint_names, with_velocities=True),
+            "person": JointStatesEncoder(PERSON_POSE_NAMES, with_velocities=False),
+        }
         self._tf_ticks = max(1, int(round(self.config.tf_period_s / self._period())))
         self._joint_ticks = max(1, int(round(self.config.joint_period_s / self._period())))
         self._tick = 0
@@ -275,12 +339,11 @@ class McapStreamSystem(LeafSystem):
         if tf or static:
             X = self.get_input_port(0).Eval(context)
             names = [name for _, name in self._moving]
-            transforms = [X[i] for i, _ in self._moving]
+            p, q = self._moving_poses(context, X)
             if person is not None and self._person_links is not None:
-                for link, X_WL in self._person_links(np.asarray(person)).items():
-                    names.append(person_frame_name(link))
-                    transforms.append(X_WL)
-            p, q = poses_of(transforms)
+                person_names, p_person, q_person = self._person_poses(np.asarray(person))
+                names += person_names
+                p, q = np.concatenate([p, p_person]), np.concatenate([q, q_person])
             frames = tuple(names)
             encoder = self._tf_encoders.get(frames)
             if encoder is None:
@@ -292,11 +355,47 @@ class McapStreamSystem(LeafSystem):
         if joints and self.get_input_port(1).HasValue(context):
             x = self.get_input_port(1).Eval(context)
             q, v = x[: self._nq], x[self._nq:]
-            self.log.write_proto(Topics.JOINT_STATES, joint_states(self._joint_names, q, v, t_ns),
-                                 t_ns)
+            self.log.write_serialized(Topics.JOINT_STATES, JointStates,
+                                      self._joint_encoders["fetch"].encode(q, v, t_ns), t_ns)
             if person is not None:
-                self.log.write_proto(Topics.PERSON_JOINTS,
-                                     joint_states(PERSON_POSE_NAMES, person, None, t_ns), t_ns)
+                self.log.write_serialized(
+                    Topics.PERSON_JOINTS, JointStates,
+                    self._joint_encoders["person"].encode(person, None, t_ns), t_ns)
+
+    def _moving_poses(self, context: Context, X) -> tuple[np.ndarray, np.ndarray]:
+        """Translations and wxyz quaternions of the moving bodies, in ``_moving``'s order:
+        free bodies from the plant's positions, the others from their poses ``X``."""
+        n = len(self._moving)
+        p, q = np.empty((n, 3)), np.empty((n, 4))
+        p[self._linked_rows], q[self._linked_rows] = poses_of(
+            [X[self._moving[k][0]] for k in self._linked_rows])
+        if len(self._free_rows):
+            positions = np.asarray(self.get_input_port(3).Eval(context))
+            p[self._free_rows], q[self._free_rows] = free_body_poses(
+                positions, self._free_quaternion_at, self._free_position_at)
+        return p, q
+
+    def _person_poses(self, person: np.ndarray) -> tuple[list[str], np.ndarray, np.ndarray]:
+        """Frame names, translations and quaternions of the person's links (kept while the
+        person's pose does not change: a standing person costs nothing per tick)."""
+        key = person.tobytes()
+        if self._person_cache is None or self._person_cache[0] != key:
+            links = self._person_links(person)
+            p, q = poses_of(list(links.values()))
+            self._person_cache = (key, [person_frame_name(link) for link in links], p, q)
+        return list(self._person_cache[1]), self._person_cache[2], self._person_cache[3]
+
+
+def _posed_by_its_q(plant: MultibodyPlant, body: Body) -> bool:
+    """Whether ``body``'s world pose is its quaternion floating joint's q: a free body
+    whose joint runs from the world frame to the body frame."""
+    if not (body.is_floating_base_body() and body.has_quaternion_dofs()):
+        return False
+    joint = next((plant.get_joint(j) for j in plant.GetJointIndices()
+                  if plant.get_joint(j).child_body().index() == body.index()), None)
+    return (joint is not None and joint.parent_body().index() == plant.world_body().index()
+            and joint.frame_on_parent().index() == plant.world_frame().index()
+            and joint.frame_on_child().index() == body.body_frame().index())
 
 
 def _body_indices(plant: MultibodyPlant) -> list[BodyIndex]:
@@ -315,6 +414,7 @@ def add_mcap_system(builder: DiagramBuilder, plant: MultibodyPlant, fetch: Model
                                         person_links, log))
     builder.Connect(plant.get_body_poses_output_port(), system.GetInputPort("body_poses"))
     builder.Connect(plant.get_state_output_port(fetch), system.GetInputPort("fetch_state"))
+    builder.Connect(plant.get_state_output_port(), system.GetInputPort("plant_state"))
     if animator is not None:
         builder.Connect(animator.GetOutputPort("person_pose"), system.GetInputPort("person_pose"))
     return system

@@ -1,12 +1,12 @@
 """``foxglove.FrameTransforms`` serialised straight from arrays, for the ``/tf`` stream.
 
-The stream writes the pose of every moving frame (about 75) ten times a simulated
+The stream writes the pose of every moving frame (about 85) ten times a simulated
 second. Building that message field by field in Python and serialising it costs about
 0.5 ms a tick; :class:`FrameTransformsEncoder` writes the same protobuf wire format
 from numpy arrays in a small fraction of that. The frame names and the parent are
-fixed per encoder, so their bytes are built once; a tick adds the timestamp and the
-seven numbers of each frame (every number is written, zeros too, which protobuf
-parsers read as the same message).
+fixed per encoder, so the message is a template built once per timestamp length; a
+tick writes the timestamp and the seven numbers of each frame into it (every number
+is written, zeros too, which protobuf parsers read as the same message).
 
 Field numbers are read from the schemas' descriptors, not written out here.
 """
@@ -98,7 +98,8 @@ class FrameTransformsEncoder:
             + _length_delimited(_number(FrameTransform, "child_frame_id"), child.encode())
             for child in self.children
         ]
-        self._heads: dict[int, list[bytes]] = {}  # timestamp length -> each frame's head
+        # timestamp length -> (the message with blanks, where the stamps and numbers go)
+        self._templates: dict[int, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
         self._record = np.zeros(len(self.children), _LAYOUT)
         for name, value in _CONSTANTS.items():
             self._record[name] = value
@@ -112,28 +113,52 @@ class FrameTransformsEncoder:
             record[f"translation_{axis}"] = p[:, k]
         for k, axis in enumerate(_ROTATION):  # wire order x, y, z, w; arrays hold w first
             record[f"rotation_{axis}"] = q[:, (k + 1) % 4]
-        numbers = record.tobytes()
-        size = _LAYOUT.itemsize
         stamp = self._timestamp(log_time_ns)
-        heads = self._heads.get(len(stamp))
-        if heads is None:  # the key and length of each FrameTransform
-            heads = [_TRANSFORM_KEY + _varint(len(stamp) + len(names) + size)
-                     for names in self._names]
-            self._heads[len(stamp)] = heads
-        parts = []
-        for i, (head, names) in enumerate(zip(heads, self._names, strict=True)):
-            parts += (head, stamp, names, numbers[i * size:(i + 1) * size])
-        return b"".join(parts)
+        template, stamp_at, numbers_at = self._template(len(stamp))
+        message = template.copy()
+        message[stamp_at] = np.frombuffer(stamp, np.uint8)
+        message[numbers_at] = record.view(np.uint8).reshape(len(self.children), -1)
+        return message.tobytes()
+
+    def _template(self, stamp_length: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The message's bytes for a timestamp of ``stamp_length`` bytes, with zeros where
+        each frame's timestamp and numbers go, and those places ((n, stamp_length) and
+        (n, record size) byte indices)."""
+        known = self._templates.get(stamp_length)
+        if known is not None:
+            return known
+        size = _LAYOUT.itemsize
+        parts, stamp_at, numbers_at, offset = [], [], [], 0
+        for names in self._names:
+            head = _TRANSFORM_KEY + _varint(stamp_length + len(names) + size)
+            offset += len(head)
+            stamp_at.append(np.arange(offset, offset + stamp_length))
+            offset += stamp_length + len(names)
+            numbers_at.append(np.arange(offset, offset + size))
+            offset += size
+            parts += (head, bytes(stamp_length), names, bytes(size))
+        n = len(self._names)
+        known = (np.frombuffer(b"".join(parts), np.uint8).copy(),
+                 np.array(stamp_at, dtype=np.intp).reshape(n, stamp_length),
+                 np.array(numbers_at, dtype=np.intp).reshape(n, size))
+        self._templates[stamp_length] = known
+        return known
 
     @staticmethod
     def _timestamp(log_time_ns: int) -> bytes:
-        seconds, nanos = divmod(int(log_time_ns), NS_PER_S)
-        payload = b""
-        if seconds:
-            payload += _SECONDS_KEY + _varint(seconds)
-        if nanos:
-            payload += _NANOS_KEY + _varint(nanos)
-        return _length_delimited(_TIMESTAMP_FIELD, payload)
+        return encoded_timestamp(_TIMESTAMP_FIELD, log_time_ns)
 
 
-__all__ = ["FrameTransformsEncoder"]
+def encoded_timestamp(field: int, log_time_ns: int) -> bytes:
+    """A ``google.protobuf.Timestamp`` field (zero seconds or nanos left out, as protobuf
+    writes them)."""
+    seconds, nanos = divmod(int(log_time_ns), NS_PER_S)
+    payload = b""
+    if seconds:
+        payload += _SECONDS_KEY + _varint(seconds)
+    if nanos:
+        payload += _NANOS_KEY + _varint(nanos)
+    return _length_delimited(field, payload)
+
+
+__all__ = ["FrameTransformsEncoder", "encoded_timestamp"]
