@@ -81,14 +81,17 @@ def poses_of(Xs) -> tuple[np.ndarray, np.ndarray]:
 
 def _shepperd_map() -> tuple[np.ndarray, np.ndarray]:
     """(W, b) with R.reshape(9) @ W + b = the 16 entries of K = 4 q q^T (wxyz order)."""
-    terms = {  # (row, column of K): [(sign, i, j) of R entries], constant
-        (0, 0): ([(1, 0, 0), (1, 1, 1), (1, 2, 2)], 1), (1, 1): ([(1, 0, 0), (-1, 1, 1),
-                                                                  (-1, 2, 2)], 1),
-        (2, 2): ([(-1, 0, 0), (1, 1, 1), (-1, 2, 2)], 1),
-        (3, 3): ([(-1, 0, 0), (-1, 1, 1), (1, 2, 2)], 1),
-        (0, 1): ([(1, 2, 1), (-1, 1, 2)], 0), (0, 2): ([(1, 0, 2), (-1, 2, 0)], 0),
-        (0, 3): ([(1, 1, 0), (-1, 0, 1)], 0), (1, 2): ([(1, 0, 1), (1, 1, 0)], 0),
-        (1, 3): ([(1, 0, 2), (1, 2, 0)], 0), (2, 3): ([(1, 1, 2), (1, 2, 1)], 0),
+    terms = {  # (row, column of K): ([(sign, i, j) of the R entries summed], constant)
+        (0, 0): ([(1, 0, 0), (1, 1, 1), (1, 2, 2)], 1),  # 4 w w
+        (1, 1): ([(1, 0, 0), (-1, 1, 1), (-1, 2, 2)], 1),  # 4 x x
+        (2, 2): ([(-1, 0, 0), (1, 1, 1), (-1, 2, 2)], 1),  # 4 y y
+        (3, 3): ([(-1, 0, 0), (-1, 1, 1), (1, 2, 2)], 1),  # 4 z z
+        (0, 1): ([(1, 2, 1), (-1, 1, 2)], 0),  # 4 w x
+        (0, 2): ([(1, 0, 2), (-1, 2, 0)], 0),  # 4 w y
+        (0, 3): ([(1, 1, 0), (-1, 0, 1)], 0),  # 4 w z
+        (1, 2): ([(1, 0, 1), (1, 1, 0)], 0),  # 4 x y
+        (1, 3): ([(1, 0, 2), (1, 2, 0)], 0),  # 4 x z
+        (2, 3): ([(1, 1, 2), (1, 2, 1)], 0),  # 4 y z
     }
     W, b = np.zeros((9, 16)), np.zeros(16)
     for (a, c), (entries, constant) in terms.items():
@@ -262,9 +265,7 @@ class McapStreamSystem(LeafSystem):
         starts = np.array([moving[k].floating_positions_start() for k in free], dtype=int)
         self._free_quaternion_at = starts.reshape(-1, 1) + np.arange(4)
         self._free_position_at = starts.reshape(-1, 1) + np.arange(4, 7)
-        self._linked_rows = np.array([k for k in range(len(moving)) if k not in set(free)],
-                                     dtype=int)
-        self._nq_plant = plant.num_positions()
+        self._linked_rows = np.setdiff1d(np.arange(len(moving)), self._free_rows)
         self._static = [(int(plant.get_body(i).index()), body_frame_name(plant, plant.get_body(i)))
                         for i in _body_indices(plant)
                         if is_welded_to_world(plant, plant.get_body(i))
