@@ -18,10 +18,9 @@ SOURCE_DIRS = ("pact_drake", "planners", "reasoning", "human")
 
 def defined_functions(fragment: str) -> tuple[list[Path], set[str]]:
     """The source files whose path ends with ``fragment``, and the functions they define."""
-    files = [
+    files = [  # pact_drake/run/x.py is "run/x.py"; planners/x.py is "planners/x.py"
         path for folder in SOURCE_DIRS for path in (ROOT / folder).rglob("*.py")
-        if path.as_posix().endswith("/" + fragment)
-        and path.relative_to(ROOT).as_posix().replace("pact_drake/", "", 1) == fragment
+        if path.relative_to(ROOT).as_posix().removeprefix("pact_drake/") == fragment
     ]
     names: set[str] = set()
     for path in files:

@@ -24,14 +24,10 @@ from pact_drake.logs.tf_encoding import (
     _LEN,
     _key,
     _length_delimited,
+    _number,
     _varint,
     encoded_timestamp,
 )
-
-
-def _number(message, field: str) -> int:
-    return message.DESCRIPTOR.fields_by_name[field].number
-
 
 _JOINT_KEY = _key(_number(JointStates, "joints"), _LEN)
 _TIMESTAMP_FIELD = _number(JointStates, "timestamp")

@@ -115,10 +115,13 @@ def quaternions_of(R: np.ndarray) -> np.ndarray:
     n = len(R)
     K = R.reshape(n, 9) @ _SHEPPERD_W + _SHEPPERD_B  # K's rows, one after the other
     k = np.argmax(K[:, ::5], axis=1)  # entries 0, 5, 10, 15: the diagonal
-    q = K.reshape(n, 4, 4)[np.arange(n), k]
-    q /= np.sqrt((q * q).sum(axis=1))[:, None]
-    q *= np.where(q[:, :1] < 0, -1.0, 1.0)
-    return q
+    return _unit_with_w_nonnegative(K.reshape(n, 4, 4)[np.arange(n), k])
+
+
+def _unit_with_w_nonnegative(q: np.ndarray) -> np.ndarray:
+    """(n, 4) wxyz quaternions scaled to unit length, the sign chosen so that w >= 0."""
+    q = q / np.sqrt((q * q).sum(axis=1))[:, None]
+    return q * np.where(q[:, :1] < 0, -1.0, 1.0)
 
 
 def free_body_poses(q: np.ndarray, quaternion_at: np.ndarray, position_at: np.ndarray
@@ -127,10 +130,7 @@ def free_body_poses(q: np.ndarray, quaternion_at: np.ndarray, position_at: np.nd
     gives them) of free bodies, read from the plant's positions ``q``: each body's
     quaternion floating joint holds (qw, qx, qy, qz, x, y, z); ``quaternion_at`` (n, 4)
     and ``position_at`` (n, 3) index them in ``q``."""
-    quat = q[quaternion_at]
-    quat /= np.sqrt((quat * quat).sum(axis=1))[:, None]
-    quat *= np.where(quat[:, :1] < 0, -1.0, 1.0)
-    return q[position_at], quat
+    return q[position_at], _unit_with_w_nonnegative(q[quaternion_at])
 
 
 def body_frame_name(plant: MultibodyPlant, body: Body) -> str:
@@ -251,13 +251,14 @@ class McapStreamSystem(LeafSystem):
         self.log = log
         self.active = False  # the episode logger switches it on at its first step
         self._person_links = person_links
-        self._person_cache: tuple[bytes, list[str], np.ndarray, np.ndarray] | None = None
+        self._person_cache: tuple[bytes, tuple[str, ...], np.ndarray, np.ndarray] | None = None
         self._joint_names = tuple(fetch_joint_names)
         self._nq = plant.num_positions(fetch)
         self._nv = plant.num_velocities(fetch)
         moving = [plant.get_body(i) for i in _body_indices(plant)
                   if not is_welded_to_world(plant, plant.get_body(i))]
         self._moving = [(int(b.index()), body_frame_name(plant, b)) for b in moving]
+        self._moving_names = tuple(name for _, name in self._moving)
         # Free bodies (the objects) are posed straight from the plant's positions; the
         # others (the Fetch's links) from the plant's body poses.
         free = [k for k, b in enumerate(moving) if _posed_by_its_q(plant, b)]
@@ -339,13 +340,12 @@ class McapStreamSystem(LeafSystem):
             person = self.get_input_port(2).Eval(context)
         if tf or static:
             X = self.get_input_port(0).Eval(context)
-            names = [name for _, name in self._moving]
+            frames = self._moving_names
             p, q = self._moving_poses(context, X)
             if person is not None and self._person_links is not None:
                 person_names, p_person, q_person = self._person_poses(np.asarray(person))
-                names += person_names
+                frames += person_names
                 p, q = np.concatenate([p, p_person]), np.concatenate([q, q_person])
-            frames = tuple(names)
             encoder = self._tf_encoders.get(frames)
             if encoder is None:
                 encoder = self._tf_encoders[frames] = FrameTransformsEncoder(frames, WORLD_FRAME)
@@ -376,15 +376,16 @@ class McapStreamSystem(LeafSystem):
                 positions, self._free_quaternion_at, self._free_position_at)
         return p, q
 
-    def _person_poses(self, person: np.ndarray) -> tuple[list[str], np.ndarray, np.ndarray]:
+    def _person_poses(self, person: np.ndarray
+                      ) -> tuple[tuple[str, ...], np.ndarray, np.ndarray]:
         """Frame names, translations and quaternions of the person's links (kept while the
         person's pose does not change: a standing person costs nothing per tick)."""
         key = person.tobytes()
         if self._person_cache is None or self._person_cache[0] != key:
             links = self._person_links(person)
             p, q = poses_of(list(links.values()))
-            self._person_cache = (key, [person_frame_name(link) for link in links], p, q)
-        return list(self._person_cache[1]), self._person_cache[2], self._person_cache[3]
+            self._person_cache = (key, tuple(person_frame_name(link) for link in links), p, q)
+        return self._person_cache[1:]
 
 
 def _posed_by_its_q(plant: MultibodyPlant, body: Body) -> bool:

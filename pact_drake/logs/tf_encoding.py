@@ -113,7 +113,7 @@ class FrameTransformsEncoder:
             record[f"translation_{axis}"] = p[:, k]
         for k, axis in enumerate(_ROTATION):  # wire order x, y, z, w; arrays hold w first
             record[f"rotation_{axis}"] = q[:, (k + 1) % 4]
-        stamp = self._timestamp(log_time_ns)
+        stamp = encoded_timestamp(_TIMESTAMP_FIELD, log_time_ns)
         template, stamp_at, numbers_at = self._template(len(stamp))
         message = template.copy()
         message[stamp_at] = np.frombuffer(stamp, np.uint8)
@@ -143,10 +143,6 @@ class FrameTransformsEncoder:
                  np.array(numbers_at, dtype=np.intp).reshape(n, size))
         self._templates[stamp_length] = known
         return known
-
-    @staticmethod
-    def _timestamp(log_time_ns: int) -> bytes:
-        return encoded_timestamp(_TIMESTAMP_FIELD, log_time_ns)
 
 
 def encoded_timestamp(field: int, log_time_ns: int) -> bytes:
