@@ -4,7 +4,8 @@ The IK plant holds the Fetch alone; collision avoidance is by rejection with
 the planning world's checker (the scene has hundreds of geometries and a
 collision-free solution is rarely the first local optimum anyway). The base,
 head and fingers are fixed; the torso and the seven arm joints are solved for,
-within their joint limits, staying close to a nominal posture.
+within their joint limits, staying close to a nominal posture. A target beyond the
+arm's reach (planners.arm_reach) fails without running the solver.
 """
 
 from __future__ import annotations
@@ -14,6 +15,7 @@ from collections.abc import Callable
 
 import numpy as np
 from pact_drake.models import model_path
+from pact_drake.planners.arm_reach import ArmReach
 from pact_drake.planners.collision import GRASP_FRAME
 from pydrake.math import RigidTransform
 from pydrake.multibody.inverse_kinematics import InverseKinematics
@@ -41,7 +43,11 @@ class FetchIK:
         self.grasp_frame = self.plant.GetFrameByName(GRASP_FRAME)
         self.position_tolerance = position_tolerance
         self.angle_tolerance = angle_tolerance
+        self.reach = ArmReach(self.plant, self.model, GRASP_FRAME,
+                              position_tolerance=position_tolerance,
+                              angle_tolerance=angle_tolerance)
         self.num_solves = 0
+        self.num_out_of_reach = 0
         self.solve_time_s = 0.0
         self._last_program = None  # (key, program, q, its InverseKinematics)
 
@@ -79,6 +85,10 @@ class FetchIK:
         # may hold one a hair outside: the program would then be infeasible).
         pinned = np.clip(q_fixed[fixed], m.lower[fixed], m.upper[fixed])
         started = time.perf_counter()
+        if self.reach.out_of_reach(X_WG, q_fixed, hold_torso):
+            self.num_out_of_reach += 1
+            self.solve_time_s += time.perf_counter() - started
+            return None
         prog, q = self._program(X_WG, free, fixed, pinned, nominal, level_band)
         self.solve_time_s += time.perf_counter() - started
         for seed in seeds:
