@@ -80,14 +80,16 @@ def test_joint_origins_match_published(fetch, name):
     np.testing.assert_allclose(X_PF.translation(), ORIGINS[name], atol=1e-9)
 
 
-def test_base_is_planar_and_effectively_unlimited(fetch):
+def test_base_is_planar_and_unlimited(fetch):
+    """A day of driving adds whole turns to the yaw: no limit may ever bind."""
     _, plant, _, model, _ = fetch
     assert plant.GetJointByName("base_x", model).type_name() == "prismatic"
     assert plant.GetJointByName("base_y", model).type_name() == "prismatic"
     theta = plant.GetJointByName("base_theta", model)
     assert theta.type_name() == "revolute"
-    assert theta.position_upper_limits()[0] > 6 * np.pi
-    assert theta.position_lower_limits()[0] < -6 * np.pi
+    assert theta.position_upper_limits()[0] == np.inf
+    assert theta.position_lower_limits()[0] == -np.inf
+    assert load_fetch_spec().upper[2] == np.inf and load_fetch_spec().lower[2] == -np.inf
 
 
 def test_masses_positive_and_total_like_fetch(fetch):

@@ -48,3 +48,19 @@ def test_the_reused_program_gives_a_fresh_programs_bits(target):
     moved = X_WG.multiply(np.array([0.0, 0.0, 0.02]))
     searched.solve(type(X_WG)(X_WG.rotation(), moved), q_target, [seeds[1]])
     assert searched._last_program is not program
+
+
+def test_a_base_turned_many_whole_turns_stays_where_it_is(target):
+    """The base's yaw is not wrapped: after a day of driving it can hold many whole
+    turns, and the IK must solve at that yaw, not at a yaw clipped to a limit."""
+    q_target, _ = target
+    ik = FetchIK()
+    m = ik.model
+    q = q_target.copy()
+    q[m.base[2]] += 12 * 2 * np.pi  # 75.7 rad: past the old +-20 pi limit
+    X_WG = ik.X_WG(q)
+    sol = ik.solve(X_WG, q, [m.ready])
+    assert sol is not None
+    assert np.array_equal(sol[m.base], q[m.base])
+    np.testing.assert_allclose(ik.X_WG(sol).translation(), X_WG.translation(),
+                               atol=np.sqrt(3) * ik.position_tolerance + 1e-6)

@@ -7,7 +7,7 @@ grasp_frame: grasp_frame
 joints:
   - {name: base_x, type: prismatic, lower: -50, upper: 50, velocity: 1, effort: 1000}
   - {name: base_y, type: prismatic, lower: -50, upper: 50, velocity: 1, effort: 1000}
-  - {name: base_theta, type: revolute, lower: -62.8319, upper: 62.8319, velocity: 1.5, effort: 500}
+  - {name: base_theta, type: revolute, lower: -.inf, upper: .inf, velocity: 1.5, effort: 500}
   - {name: torso_lift_joint, type: prismatic, lower: 0, upper: 0.38615, velocity: 0.1, effort: 450}
   - {name: head_pan_joint, type: revolute, lower: -1.57, upper: 1.57, velocity: 1.57, effort: 0.32}
   - {name: head_tilt_joint, type: revolute, lower: -0.76, upper: 1.45, velocity: 1.57, effort: 0.68}
