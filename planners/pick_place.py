@@ -53,6 +53,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 from pact_drake.planners.arm_planner import UNTUCK_TORSO, ArmPlanner
 from pact_drake.planners.base_planner import BasePlanner
+from pact_drake.planners.carry import CARRY_ASIDE_M, CARRY_SPOTS, carry_posture, turned_to_heading
 from pact_drake.planners.collision import PlanningWorld
 from pact_drake.planners.config import PlanningConfig
 from pact_drake.planners.finger_padding import fine_fingers
@@ -70,19 +71,13 @@ from pact_drake.planners.preludes import (
     turn_first,
 )
 from pact_drake.planners.retime import RetimeError
-from pydrake.math import RigidTransform, RollPitchYaw
+from pydrake.math import RotationMatrix
 from pydrake.trajectories import PiecewisePolynomial
 
 from pact_drake.fetch import FetchSpec, load_fetch_spec
-from pact_drake.world import Goal, SceneCatalog
+from pact_drake.world import Goal, Receptacle, SceneCatalog
 
 GOAL_KINDS = ("pick_place", "bring_to_person")
-# Grasp-frame spots (forward of the base centre, height; None = carry_height_m) tried
-# in turn for the carry posture.
-CARRY_SPOTS = ((0.3, None), (0.3, 1.2), (0.4, None), (0.4, 0.9), (0.3, 0.9), (0.5, None))
-# Sideways offsets (m, + to the base's left) of the carry spots, tried when none straight
-# ahead is free (the person or furniture in front of the pick standoff).
-CARRY_ASIDE_M = (-0.15, 0.15)
 PICK_RETRIES = 2  # other pick standoffs tried when the motion to one is not found
 PLACE_RETRIES = 2  # other placements tried when the motion to one's standoff is not found
 MAX_SUBSTITUTES = 2  # other receptacles of the target's kind and room tried for a placement
@@ -202,39 +197,6 @@ def stow_here(world: PlanningWorld, model: FetchSpec, q: np.ndarray) -> np.ndarr
     if not world.is_free(q_stow):
         q_stow[m.torso] = m.stow[m.torso]
     return q_stow
-
-
-def carry_posture(
-    world: PlanningWorld, config: PlanningConfig, grasp: GraspPlanner, q: np.ndarray
-) -> np.ndarray:
-    """An arm posture holding the object close over the base (else: keep the lift pose).
-
-    The spots straight ahead of the base first (``CARRY_SPOTS``); where none is free
-    (the person stands in front of the pick standoff), the same spots to either side
-    (``CARRY_ASIDE_M``), and the grasp planner's notes say so. The lift pose, the last
-    resort, holds the object out low over the pick surface: it meets the next
-    receptacle's edge at every place standoff."""
-    m = grasp.model
-    x, y, yaw = q[m.base]
-    R_WB = RollPitchYaw(0, 0, yaw).ToRotationMatrix()
-    X_WG_now = world.X_WG(q)
-    # Keep the gripper's orientation relative to the base; bring it in and up
-    # (a level side grasp cannot come in close at shoulder height: lower then).
-    for aside in (0.0, *CARRY_ASIDE_M):
-        for forward, height in CARRY_SPOTS:
-            height = config.carry_height_m if height is None else height
-            p = np.array([x, y, 0.0]) + R_WB.multiply(np.array([forward, aside, 0.0]))
-            p[2] = height
-            X = RigidTransform(X_WG_now.rotation(), p)
-            sol = grasp.ik.solve(X, q, [q, m.ready], accept=world.is_free)
-            if sol is not None:
-                if aside:
-                    side = "left" if aside > 0 else "right"
-                    grasp.notes.append(
-                        f"carried to the robot's {side} ({abs(aside):.2f} m aside): no carry "
-                        "posture straight ahead of the base was free")
-                return sol
-    return q
 
 
 def substitutes(catalog: SceneCatalog, receptacle_id: str) -> list[str]:
@@ -441,6 +403,54 @@ class _TopFoundNoPlace(Exception):
         super().__init__(str(failure))
 
 
+@dataclass
+class _CarrySteps:
+    """Step 4 of a goal's plan: the carry posture, the placement, the carry motion, and
+    the transport to the placement's standoff (another placement where a motion to one
+    is not found, at most PLACE_RETRIES more)."""
+
+    w: PlanningWorld
+    cfg: PlanningConfig
+    m: FetchSpec
+    grasp: GraspPlanner
+    arm: ArmPlanner
+    base: BasePlanner
+    out: _PlanBuilder
+    pick: PickPlan
+    goal: Goal
+    target: Receptacle
+
+    def run(self, q: np.ndarray, key: str, R_WG: RotationMatrix | None = None):
+        """(q at the pre-place, the carry posture, the PlacePlan, its substitute)."""
+        w, grasp, out, timings = self.w, self.grasp, self.out, self.out.timings
+        t0 = time.perf_counter()
+        ik0 = grasp.ik.solve_time_s
+        q_carry = carry_posture(w, self.cfg, grasp, q, R_WG)
+        try:
+            place, substitute = place_somewhere(grasp, self.pick, self.goal.receptacle, q_carry)
+        except GraspFailure as failure:
+            if failure.reason == "no_ik" and self.pick.candidate.is_top \
+                    and self.target.clearance is not None and _has_tilted(w, self.goal.object_id):
+                raise _TopFoundNoPlace(failure) from failure
+            raise
+        timings["ik_s"] += grasp.ik.solve_time_s - ik0
+        timings["place_search_s"] = timings.get("place_search_s", 0.0) + time.perf_counter() - t0
+        q = out.arm(self.arm.plan(q, [q_carry], f"{key}/carry"), q, "carry")
+        substitute_of = [substitute]
+
+        def other_place(tried: list[np.ndarray]) -> PlacePlan:
+            plan, substitute_of[0] = place_somewhere(grasp, self.pick, self.goal.receptacle,
+                                                     q_carry, tried)
+            return plan
+
+        q, place = _with_other_standoffs(
+            out, q, place,
+            lambda q, plan: _reach_preplace(out, self.arm, self.base, self.m, q, plan, key),
+            other_place, PLACE_RETRIES, timings, "place_search_s", grasp.notes,
+            lambda plan: plan.receptacle, "another placement from")
+        return q, q_carry, place, substitute_of[0]
+
+
 def _plan_goal(
     w: PlanningWorld, cfg: PlanningConfig, q: np.ndarray, goal: Goal, seed: int, key: str,
     m: FetchSpec, only_tilted: bool = False, keep_away: tuple = (),
@@ -493,33 +503,20 @@ def _plan_goal(
     if pick.extraction is not None:  # out from under a shelf board
         slide = list(pick.extraction)
         q = out.arm(arm.follow(q, slide, f"{key}/extract"), q, "extract")
-    # 4. carry posture, transport, place.
-    t0 = time.perf_counter()
-    ik0 = grasp.ik.solve_time_s
-    q_carry = carry_posture(w, cfg, grasp, q)
+    # 4. carry posture, transport, place; where no motion to a placement is found, once
+    # more with the gripper turned to the base's heading (the arm then held in close).
+    lifted, mark, noted = q, len(out.segments), len(grasp.notes)
+    steps = _CarrySteps(w, cfg, m, grasp, arm, base, out, pick, goal, target)
     try:
-        place, substitute = place_somewhere(grasp, pick, goal.receptacle, q_carry)
-    except GraspFailure as failure:
-        if failure.reason == "no_ik" and pick.candidate.is_top and target.clearance is not None \
-                and _has_tilted(w, goal.object_id):
-            raise _TopFoundNoPlace(failure) from failure
-        raise
-    timings["ik_s"] += grasp.ik.solve_time_s - ik0
-    timings["place_search_s"] = time.perf_counter() - t0
-    q = out.arm(arm.plan(q, [q_carry], f"{key}/carry"), q, "carry")
-    # Transport and pre-place; where either motion is not found, another placement
-    # (its standoff elsewhere; at most PLACE_RETRIES more).
-    substitute_of = [substitute]
-
-    def other_place(tried: list[np.ndarray]) -> PlacePlan:
-        plan, substitute_of[0] = place_somewhere(grasp, pick, goal.receptacle, q_carry, tried)
-        return plan
-
-    q, place = _with_other_standoffs(
-        out, q, place, lambda q, plan: _reach_preplace(out, arm, base, m, q, plan, key),
-        other_place, PLACE_RETRIES, timings, "place_search_s", grasp.notes,
-        lambda plan: plan.receptacle, "another placement from")
-    substitute = substitute_of[0]
+        q, q_carry, place, substitute = steps.run(lifted, key)
+    except (PlanningTimeout, InvalidEndpoint, RetimeError) as exc:
+        R_WG = turned_to_heading(w.X_WG(lifted).rotation(), float(lifted[m.base][2]))
+        if R_WG is None:
+            raise
+        del out.segments[mark:], grasp.notes[noted:]
+        grasp.notes.append(f"carried with the gripper turned to the base's heading: no "
+                           f"motion was found with it as lifted ({exc})")
+        q, q_carry, place, substitute = steps.run(lifted, f"{key}/heading", R_WG)
     q = out.arm(arm.straight(q, place.q_place, f"{key}/lower"), q, "lower")
     # 5. release, retreat, stow.
     w.detach(place.X_WO)

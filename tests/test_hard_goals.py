@@ -7,7 +7,8 @@ the goal, the Fetch's configuration, the person's pose and every object's pose.
 The test rebuilds that state in a station and runs the real planner and the
 kinematic executor; every goal must now succeed on its target (or, where the
 entry allows it, on another free receptacle of the same kind in the same room,
-which the plan must say).
+which the plan must say). The last entries come from `benchmarks/planning.py --goals
+needs` over all 1200 goals, where the robot goes on from a scene's earlier goals.
 """
 
 from __future__ import annotations
@@ -369,3 +370,28 @@ def test_an_object_no_grasp_of_which_suits_the_shelf_is_turned_first():
     assert plan.prelude.pick.candidate.is_top and plan.pick.candidate.is_side
     assert plan.notes[0].startswith("set 'bleach_cleanser' down on 'kitchen_sink' first")
     assert plan.duration > plan.prelude.duration > 0
+
+
+@pytest.mark.slow
+def test_a_carry_posture_holding_the_arm_aside_is_turned_to_the_heading():
+    """The needs benchmark, family house: a tumbler taken from the china cabinet with the
+    arm swung fully to the side (the robot came from an earlier goal). As lifted, the
+    gripper pointed aside, the carry posture held the arm out, and every turn in place
+    on the way to the nightstand swept it into furniture (before: collision). The carry
+    posture is found again with the gripper turned to the base's heading."""
+    executor, outcome = replay(_case("tumbler", "nightstand"))
+    assert outcome.success, f"{outcome.reason} {outcome.message}"
+    assert executor.last_plan.notes[0].startswith(
+        "carried with the gripper turned to the base's heading"), executor.last_plan.notes
+
+
+@pytest.mark.slow
+def test_a_base_turned_many_whole_turns_plans_its_carry_at_its_own_heading():
+    """The needs benchmark, townhouse: after 23 goals the base's unwrapped yaw was 69.1
+    rad, past the old +-20 pi limit of its joint; the IK clipped it and solved the carry
+    posture for a base turned 270 degrees (before: the carry's goal configuration in
+    collision). The joint is continuous now."""
+    case = _case("red_mug", "desk")
+    assert case["fetch_q"][2] > 20 * np.pi
+    executor, outcome = replay(case)
+    assert outcome.success, f"{outcome.reason} {outcome.message}"
