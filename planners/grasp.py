@@ -49,6 +49,7 @@ from pact_drake.planners.grasp_geometry import (
     top_grasp_fits,
     within_reach,
 )
+from pact_drake.planners.grasp_pitched import PitchedMixin
 from pact_drake.planners.grasp_plans import GraspFailure, PickPlan, PlacePlan
 from pact_drake.planners.grasp_release import FINGERTIP_REACH_M, UNDER_BOARD_LIFT_M, ReleaseMixin
 from pact_drake.planners.grasp_slides import (
@@ -75,7 +76,7 @@ WIDE_LATERALS_M = (-0.45, 0.45, -0.6, 0.6)  # second tier (the person may stand 
 FREE_SPOTS = 10  # whole-surface spots tried by a placement's second tier
 
 
-class GraspPlanner(ReleaseMixin, SlideMixin):
+class GraspPlanner(ReleaseMixin, SlideMixin, PitchedMixin):
     """Standoff, grasp and place configurations in a PlanningWorld."""
 
     def __init__(
@@ -281,6 +282,8 @@ class GraspPlanner(ReleaseMixin, SlideMixin):
                         return plan
                     if self.ik_budget <= 0:
                         break
+        if not only_tilted and (plan := self._pick_pitched(object_id, rec, X_WO, lift, skip_bases)):
+            return plan
         self._raise_if_person_blocks(rec, p_WO, f"picking '{object_id}'")
         if not any_standoff:
             raise GraspFailure("unreachable", f"no free standoff pose next to '{rec.id}'")
@@ -329,7 +332,7 @@ class GraspPlanner(ReleaseMixin, SlideMixin):
                 facing = float(h @ forward) / max(float(np.linalg.norm(h)), 1e-9)
                 if facing < (-0.2 if sideways else 0.5):
                     continue
-                if sideways and cand.is_side and facing >= 0.5:
+                if sideways and cand.is_side and not cand.is_pitched and facing >= 0.5:
                     continue  # tried in the earlier pass
             if not within_reach(base, X_WG.translation()):
                 continue

@@ -76,8 +76,13 @@ class GraspCandidate:
 
     @property
     def is_side(self) -> bool:
-        """A level side grasp (G's x horizontal)."""
+        """A side grasp: level (G's x horizontal), or pitched down a little."""
         return self.name.startswith("side")
+
+    @property
+    def is_pitched(self) -> bool:
+        """A side grasp pitched down (planners.grasp_pitched): the wrist above the grasp."""
+        return self.name.endswith("_pitched")
 
     @property
     def is_tilted(self) -> bool:

@@ -395,3 +395,17 @@ def test_a_base_turned_many_whole_turns_plans_its_carry_at_its_own_heading():
     assert case["fetch_q"][2] > 20 * np.pi
     executor, outcome = replay(case)
     assert outcome.success, f"{outcome.reason} {outcome.message}"
+
+
+@pytest.mark.slow
+def test_a_low_towel_under_a_board_is_picked_in_a_pitched_side_grasp():
+    """The needs benchmark, townhouse: a folded towel (6 cm) on the towel shelf's low
+    shelf, a board 38 cm above it. A level side grasp's wrist met the shelf's surface and
+    every top or tilted hand the board (before: no_ik on all 20 such goals). The last tier
+    pitches the side grasps 10 degrees down: the fingers where they were, the wrist 5 cm
+    higher."""
+    executor, outcome = replay(_case("white_towel", "dining_table"))
+    assert outcome.success, f"{outcome.reason} {outcome.message}"
+    plan = executor.last_plan
+    assert plan.pick.candidate.is_pitched and plan.pick.candidate.is_side
+    assert any(n.startswith("picked 'white_towel' in a side grasp pitched") for n in plan.notes)
