@@ -40,11 +40,16 @@ class ArmReach:
         self._circle_radius = float(math.hypot(p_PL[0], p_PL[1]))
         self._circle_height = float(p_PL[2])
         self.reach_m = float(sum(np.linalg.norm(b.translation() - a.translation())
-                                 for a, b in zip(X[1:], X[2:], strict=False)))
-        X_GW = self._pose(q, grasp_frame_name).inverse()
-        p_G_wrist = (X_GW @ X[-1]).translation()
-        if abs(p_G_wrist[1]) > 1e-9 or abs(p_G_wrist[2]) > 1e-9:
-            raise ValueError(f"the wrist-flex centre is off the grasp frame's x axis: {p_G_wrist}")
+                                 for a, b in zip(X[1:-1], X[2:], strict=True)))
+        roll = spec.index("wrist_roll_joint")
+        for turn in (0.0, 1.0):  # on the roll axis at two roll angles: on it at every one
+            q_roll = q.copy()
+            q_roll[roll] += turn
+            X_GW = self._pose(q_roll, grasp_frame_name).inverse()
+            p_G_wrist = (X_GW @ self._pose(q_roll, _CHAIN[-1])).translation()
+            if abs(p_G_wrist[1]) > 1e-9 or abs(p_G_wrist[2]) > 1e-9:
+                raise ValueError(
+                    f"the wrist-flex centre is off the grasp frame's x axis: {p_G_wrist}")
         self._wrist_back = float(-p_G_wrist[0])
         m = spec
         lift = (self._pan_frame(q, m.lower[m.torso][0]).inverse()

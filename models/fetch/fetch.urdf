@@ -60,9 +60,8 @@
       <geometry><cylinder radius="0.28" length="0.33"/></geometry>
     </collision>
   </link>
-  <!-- yaw; the real base turns without limit: +/- 10 turns is effectively unlimited -->
-  <!-- continuous: the base turns without limit (its yaw is not wrapped, and a day of
-       driving can add many whole turns) -->
+  <!-- yaw, continuous: the base turns without limit (its yaw is not wrapped, and a day
+       of driving can add many whole turns) -->
   <joint name="base_theta" type="continuous">
     <parent link="base_y_link"/>
     <child link="base_link"/>
