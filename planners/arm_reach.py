@@ -52,9 +52,9 @@ class ArmReach:
                     f"the wrist-flex centre is off the grasp frame's x axis: {p_G_wrist}")
         self._wrist_back = float(-p_G_wrist[0])
         m = spec
-        lift = (self._pan_frame(q, m.lower[m.torso][0]).inverse()
-                @ self._pan_frame(q, m.upper[m.torso][0]).translation())
-        if abs(lift[0]) > 1e-9 or abs(lift[1]) > 1e-9:
+        low, high = float(m.lower[m.torso][0]), float(m.upper[m.torso][0])
+        lift = self._pan_frame(q, low).inverse() @ self._pan_frame(q, high).translation()
+        if np.max(np.abs(lift - [0.0, 0.0, high - low])) > 1e-9:
             raise ValueError(f"the torso does not lift along the shoulder-pan axis: {lift}")
         self.margin_m = (math.sqrt(3.0) * position_tolerance
                          + 2.0 * math.sin(angle_tolerance / 2.0) * abs(self._wrist_back)
@@ -74,11 +74,10 @@ class ArmReach:
                        torso_range: tuple[float, float]) -> float:
         """Least distance from the target's wrist centre to the shoulder-lift circle."""
         p_W = X_WG.translation() - X_WG.rotation().matrix()[:, 0] * self._wrist_back
-        low = self._pan_frame(q_fixed, torso_range[0])
-        high = self._pan_frame(q_fixed, torso_range[1])
-        # The torso lifts along the pan frame's z axis, which the pan joint turns about.
-        p_low = low.inverse() @ p_W
-        rise = float((low.inverse() @ high.translation())[2])
+        # The torso lifts along the pan frame's z axis (checked at construction), which
+        # the pan joint turns about: one pose, at the lowest torso height, serves.
+        p_low = self._pan_frame(q_fixed, torso_range[0]).inverse() @ p_W
+        rise = torso_range[1] - torso_range[0]
         radial = math.hypot(p_low[0], p_low[1]) - self._circle_radius
         z = p_low[2] - self._circle_height
         dz = max(-z, 0.0, z - rise)

@@ -47,6 +47,7 @@ from pact_drake.planners.grasp_geometry import (
     side_grasp_faces,
     standoff_poses,
     top_grasp_fits,
+    untried,
     within_reach,
 )
 from pact_drake.planners.grasp_pitched import PitchedMixin
@@ -262,10 +263,8 @@ class GraspPlanner(ReleaseMixin, SlideMixin, PitchedMixin):
                 or (c.is_side and rec.clearance is not None)]
         any_standoff = False
         for laterals in (LATERALS_M, WIDE_LATERALS_M):  # the second tier: farther aside
-            standoffs = [
-                b for b in self._standoffs(rec, p_WO, laterals=laterals)
-                if all(np.linalg.norm(b[:2] - np.asarray(s)[:2]) > 0.05 for s in skip_bases)
-            ][: self.config.max_standoffs]
+            standoffs = untried(self._standoffs(rec, p_WO, laterals=laterals),
+                                skip_bases)[: self.config.max_standoffs]
             any_standoff = any_standoff or bool(standoffs)
             self.ik_budget = self.config.ik_budget
             passes = [(group, False) for group in groups] + [(last, True)] * bool(last)
@@ -522,11 +521,7 @@ class GraspPlanner(ReleaseMixin, SlideMixin, PitchedMixin):
                 else:
                     with self.robot_only():
                         standoffs += self._standoffs(rec, p_WO, laterals=laterals)
-            standoffs = [
-                b for b in standoffs
-                if all(np.linalg.norm(b[:2] - s[:2]) > 0.05 for s in self.skip_bases)
-            ]
-            for base in standoffs[: self.config.max_standoffs]:
+            for base in untried(standoffs, self.skip_bases)[: self.config.max_standoffs]:
                 plan = self._try_place(pick, rec, pick.candidate, base, p_WO, lift, fits, yaws)
                 if plan is not None and plan.slides_complete:
                     return plan

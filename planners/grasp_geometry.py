@@ -285,6 +285,12 @@ def yaw_of(vec: np.ndarray) -> float:
     return math.atan2(vec[1], vec[0])
 
 
+def untried(bases: list[np.ndarray], tried) -> list[np.ndarray]:
+    """The standoffs of ``bases`` more than 5 cm (in the plane) from every one in ``tried``."""
+    return [b for b in bases
+            if all(np.linalg.norm(b[:2] - np.asarray(t)[:2]) > 0.05 for t in tried)]
+
+
 def standoff_poses(
     rec: Receptacle,
     p_target: np.ndarray,

@@ -15,7 +15,7 @@ import math
 from dataclasses import replace
 
 import numpy as np
-from pact_drake.planners.grasp_geometry import GraspCandidate, grasp_candidates
+from pact_drake.planners.grasp_geometry import GraspCandidate, grasp_candidates, untried
 from pact_drake.planners.grasp_plans import PickPlan
 from pydrake.math import RigidTransform, RotationMatrix
 
@@ -51,12 +51,8 @@ class PitchedMixin:
         kind = self.world.kinds[self.world.catalog.object(object_id).kind]
         cands = pitched_side_grasps(kind, self.config.padding_m + 0.006)
         p_WO = X_WO.translation()
-        standoffs = [
-            b for b in self._standoffs(rec, p_WO)
-            if all(np.linalg.norm(b[:2] - np.asarray(s)[:2]) > 0.05 for s in skip_bases)
-        ][: self.config.max_standoffs]
         self.ik_budget = self.config.ik_budget
-        for base in standoffs:
+        for base in untried(self._standoffs(rec, p_WO), skip_bases)[: self.config.max_standoffs]:
             plan = self._pick_from(object_id, cands, base, X_WO, lift, rec, sideways=True)
             if plan is not None:
                 self.notes.append(

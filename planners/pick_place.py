@@ -75,7 +75,7 @@ from pydrake.math import RotationMatrix
 from pydrake.trajectories import PiecewisePolynomial
 
 from pact_drake.fetch import FetchSpec, load_fetch_spec
-from pact_drake.world import Goal, Receptacle, SceneCatalog
+from pact_drake.world import Goal, SceneCatalog
 
 GOAL_KINDS = ("pick_place", "bring_to_person")
 PICK_RETRIES = 2  # other pick standoffs tried when the motion to one is not found
@@ -403,54 +403,6 @@ class _TopFoundNoPlace(Exception):
         super().__init__(str(failure))
 
 
-@dataclass
-class _CarrySteps:
-    """Step 4 of a goal's plan: the carry posture, the placement, the carry motion, and
-    the transport to the placement's standoff (another placement where a motion to one
-    is not found, at most PLACE_RETRIES more)."""
-
-    w: PlanningWorld
-    cfg: PlanningConfig
-    m: FetchSpec
-    grasp: GraspPlanner
-    arm: ArmPlanner
-    base: BasePlanner
-    out: _PlanBuilder
-    pick: PickPlan
-    goal: Goal
-    target: Receptacle
-
-    def run(self, q: np.ndarray, key: str, R_WG: RotationMatrix | None = None):
-        """(q at the pre-place, the carry posture, the PlacePlan, its substitute)."""
-        w, grasp, out, timings = self.w, self.grasp, self.out, self.out.timings
-        t0 = time.perf_counter()
-        ik0 = grasp.ik.solve_time_s
-        q_carry = carry_posture(w, self.cfg, grasp, q, R_WG)
-        try:
-            place, substitute = place_somewhere(grasp, self.pick, self.goal.receptacle, q_carry)
-        except GraspFailure as failure:
-            if failure.reason == "no_ik" and self.pick.candidate.is_top \
-                    and self.target.clearance is not None and _has_tilted(w, self.goal.object_id):
-                raise _TopFoundNoPlace(failure) from failure
-            raise
-        timings["ik_s"] += grasp.ik.solve_time_s - ik0
-        timings["place_search_s"] = timings.get("place_search_s", 0.0) + time.perf_counter() - t0
-        q = out.arm(self.arm.plan(q, [q_carry], f"{key}/carry"), q, "carry")
-        substitute_of = [substitute]
-
-        def other_place(tried: list[np.ndarray]) -> PlacePlan:
-            plan, substitute_of[0] = place_somewhere(grasp, self.pick, self.goal.receptacle,
-                                                     q_carry, tried)
-            return plan
-
-        q, place = _with_other_standoffs(
-            out, q, place,
-            lambda q, plan: _reach_preplace(out, self.arm, self.base, self.m, q, plan, key),
-            other_place, PLACE_RETRIES, timings, "place_search_s", grasp.notes,
-            lambda plan: plan.receptacle, "another placement from")
-        return q, q_carry, place, substitute_of[0]
-
-
 def _plan_goal(
     w: PlanningWorld, cfg: PlanningConfig, q: np.ndarray, goal: Goal, seed: int, key: str,
     m: FetchSpec, only_tilted: bool = False, keep_away: tuple = (),
@@ -505,10 +457,40 @@ def _plan_goal(
         q = out.arm(arm.follow(q, slide, f"{key}/extract"), q, "extract")
     # 4. carry posture, transport, place; where no motion to a placement is found, once
     # more with the gripper turned to the base's heading (the arm then held in close).
+    def carry_to_place(q: np.ndarray, key: str, R_WG: RotationMatrix | None = None):
+        """The carry posture, a placement, the carry motion and the transport to the
+        placement's standoff (another placement where a motion to one is not found, at
+        most PLACE_RETRIES more); (q at the pre-place, the carry posture, the placement,
+        its substitute)."""
+        t0 = time.perf_counter()
+        ik0 = grasp.ik.solve_time_s
+        q_carry = carry_posture(w, cfg, grasp, q, R_WG)
+        try:
+            place, substitute = place_somewhere(grasp, pick, goal.receptacle, q_carry)
+        except GraspFailure as failure:
+            if failure.reason == "no_ik" and pick.candidate.is_top \
+                    and target.clearance is not None and _has_tilted(w, goal.object_id):
+                raise _TopFoundNoPlace(failure) from failure
+            raise
+        timings["ik_s"] += grasp.ik.solve_time_s - ik0
+        timings["place_search_s"] = timings.get("place_search_s", 0.0) + time.perf_counter() - t0
+        q = out.arm(arm.plan(q, [q_carry], f"{key}/carry"), q, "carry")
+        substitute_of = [substitute]
+
+        def other_place(tried: list[np.ndarray]) -> PlacePlan:
+            plan, substitute_of[0] = place_somewhere(grasp, pick, goal.receptacle, q_carry,
+                                                     tried)
+            return plan
+
+        q, place = _with_other_standoffs(
+            out, q, place, lambda q, plan: _reach_preplace(out, arm, base, m, q, plan, key),
+            other_place, PLACE_RETRIES, timings, "place_search_s", grasp.notes,
+            lambda plan: plan.receptacle, "another placement from")
+        return q, q_carry, place, substitute_of[0]
+
     lifted, mark, noted = q, len(out.segments), len(grasp.notes)
-    steps = _CarrySteps(w, cfg, m, grasp, arm, base, out, pick, goal, target)
     try:
-        q, q_carry, place, substitute = steps.run(lifted, key)
+        q, q_carry, place, substitute = carry_to_place(lifted, key)
     except (PlanningTimeout, InvalidEndpoint, RetimeError) as exc:
         R_WG = turned_to_heading(w.X_WG(lifted).rotation(), float(lifted[m.base][2]))
         if R_WG is None:
@@ -516,7 +498,7 @@ def _plan_goal(
         del out.segments[mark:], grasp.notes[noted:]
         grasp.notes.append(f"carried with the gripper turned to the base's heading: no "
                            f"motion was found with it as lifted ({exc})")
-        q, q_carry, place, substitute = steps.run(lifted, f"{key}/heading", R_WG)
+        q, q_carry, place, substitute = carry_to_place(lifted, f"{key}/heading", R_WG)
     q = out.arm(arm.straight(q, place.q_place, f"{key}/lower"), q, "lower")
     # 5. release, retreat, stow.
     w.detach(place.X_WO)

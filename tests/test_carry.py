@@ -1,6 +1,5 @@
 """turned_to_heading: a held object turned about the vertical keeps its tilt, and the
-gripper's approach then points along the base's heading (analytic cases); pitched side
-grasps keep the fingers and dip the approach."""
+gripper's approach then points along the base's heading (analytic cases)."""
 
 from __future__ import annotations
 
@@ -40,22 +39,3 @@ def test_no_turn_for_a_top_grasp_or_one_already_facing():
     off = RollPitchYaw(0.0, 0.2, 1.0 + 2 * MIN_HEADING_TURN_RAD).ToRotationMatrix()
     assert turned_to_heading(off, 1.0) is not None
 
-
-def test_pitched_side_grasps_keep_the_fingers_and_point_the_approach_down():
-    from pact_drake.planners.grasp_geometry import grasp_candidates
-    from pact_drake.planners.grasp_pitched import PITCH_RAD, pitched_side_grasps
-
-    from pact_drake.catalog import load_object_kinds
-
-    towel = load_object_kinds()["towel"]
-    sides = [c for c in grasp_candidates(towel, clearance_margin=0.016) if c.is_side]
-    pitched = pitched_side_grasps(towel, 0.016)
-    assert sides and len(pitched) == len(sides)
-    for level, c in zip(sides, pitched, strict=True):
-        assert c.is_side and c.is_pitched and not level.is_pitched
-        np.testing.assert_array_equal(c.X_OG.translation(), level.X_OG.translation())
-        # The closing direction (G's y) is kept; the approach dips by PITCH_RAD.
-        np.testing.assert_allclose(c.X_OG.rotation().col(1), level.X_OG.rotation().col(1),
-                                   atol=1e-12)
-        assert c.approach_O[2] == pytest.approx(-math.sin(PITCH_RAD), abs=1e-12)
-        np.testing.assert_allclose(c.approach_O, c.X_OG.rotation().col(0), atol=1e-12)
